@@ -1,0 +1,95 @@
+// The "lights" array: one parser per light type, chosen from an explicit table.
+#include "api/did_you_mean.h"
+#include "api/json_values.h"
+#include "api/load_context.h"
+#include "api/shape_checks.h"
+
+namespace specula::api {
+namespace {
+
+using LightParser = std::optional<LightDesc> (*)(ObjectReader&);
+
+// Power keys (intensity, irradiance, radiance) are required: the contract lists no default, and a
+// light whose power was forgotten (or misspelt) is a mistake better reported than rendered black
+// or white.
+std::optional<LightDesc> parsePoint(ObjectReader& r) {
+  PointLightDesc l;
+  std::optional<Vec3> position;
+  std::optional<Color> intensity;
+  if (auto n = r.require("position")) position = readVec3(*n);
+  if (auto n = r.require("intensity")) intensity = readColor(*n);
+  if (!position || !intensity) return std::nullopt;
+  l.position = *position;
+  l.intensity = *intensity;
+  return LightDesc(l);
+}
+
+std::optional<LightDesc> parseDirectional(ObjectReader& r) {
+  DirectionalLightDesc l;
+  std::optional<Vec3> direction;
+  std::optional<Color> irradiance;
+  if (auto n = r.require("direction")) direction = readNonzeroVec3(*n);
+  if (auto n = r.require("irradiance")) irradiance = readColor(*n);
+  if (!direction || !irradiance) return std::nullopt;
+  l.direction = *direction;
+  l.irradiance = *irradiance;
+  return LightDesc(l);
+}
+
+std::optional<LightDesc> parseArea(ObjectReader& r) {
+  AreaLightDesc l;
+  bool ok = readParallelogram(r, l.corner, l.edgeU, l.edgeV);
+  if (auto n = r.require("radiance")) {
+    if (auto v = readColor(*n)) l.radiance = *v;
+    else ok = false;
+  } else {
+    ok = false;
+  }
+  if (auto n = r.get("two_sided")) {
+    if (auto v = readBool(*n)) l.twoSided = *v;
+    else ok = false;
+  }
+  if (auto n = r.get("visible")) {
+    if (auto v = readBool(*n)) l.visible = *v;
+    else ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return LightDesc(l);
+}
+
+const std::vector<std::pair<std::string, LightParser>>& lightFactories() {
+  static const std::vector<std::pair<std::string, LightParser>> table = {
+      {"point", parsePoint}, {"directional", parseDirectional}, {"area", parseArea}};
+  return table;
+}
+
+void parseLight(LoadContext& ctx, const JsonNode& node) {
+  ObjectReader r(node);
+  if (!r.valid()) return;
+  auto typeNode = r.require("type");
+  if (!typeNode) return;
+  auto type = readString(*typeNode);
+  if (!type) return;
+  LightParser parser = nullptr;
+  std::vector<std::string> names;
+  for (const auto& entry : lightFactories()) {
+    names.push_back(entry.first);
+    if (entry.first == *type) parser = entry.second;
+  }
+  if (!parser) {
+    typeNode->fail("unknown light type " + quote(*type) + " (expected one of: " + joinNames(names) + ")");
+    return;
+  }
+  auto light = parser(r);
+  r.reportUnknownKeys();
+  if (light) ctx.scene.lights.push_back(*light);
+}
+
+}  // namespace
+
+void parseLights(LoadContext& ctx, const JsonNode& node) {
+  if (!node.value().is_array()) return node.expected("an array of lights");
+  for (size_t i = 0; i < node.value().size(); ++i) parseLight(ctx, node.element(i));
+}
+
+}  // namespace specula::api

@@ -1,0 +1,104 @@
+// The "image", "render" and "camera" sections.
+#include <algorithm>
+#include <climits>
+
+#include "api/json_values.h"
+#include "api/load_context.h"
+#include "api/shape_checks.h"
+
+namespace specula::api {
+
+void parseImageSettings(LoadContext& ctx, const JsonNode& node) {
+  ObjectReader r(node);
+  if (!r.valid()) return;
+  ImageSettings& image = ctx.scene.image;
+  std::optional<long long> width, height;
+  if (auto n = r.require("width")) width = readInteger(*n, 1, INT_MAX);
+  if (auto n = r.require("height")) height = readInteger(*n, 1, INT_MAX);
+  if (width && height) {
+    const long long pixels = *width * *height;  // both <= INT_MAX: no overflow
+    if (pixels > ctx.options.limits.maxPixels) {
+      node.fail("width x height = " + std::to_string(*width) + " x " + std::to_string(*height) + " = " +
+                std::to_string(pixels) + " pixels, over the limit of " +
+                std::to_string(ctx.options.limits.maxPixels));
+    } else {
+      image.width = int(*width);
+      image.height = int(*height);
+    }
+  }
+  if (auto n = r.get("format"))
+    if (auto v = readEnum<ImageFormat>(*n, {{"png", ImageFormat::Png}, {"exr", ImageFormat::Exr}}))
+      image.format = *v;
+  if (auto n = r.get("exposure"))
+    if (auto v = readFloat(*n, NumberRule::positive())) image.exposure = *v;
+  if (auto n = r.get("tonemap"))
+    if (auto v = readEnum<Tonemap>(*n, {{"clamp", Tonemap::Clamp}, {"exposure", Tonemap::Exposure}}))
+      image.tonemap = *v;
+  r.reportUnknownKeys();
+}
+
+void parseRenderSettings(LoadContext& ctx, const JsonNode& node) {
+  ObjectReader r(node);
+  if (!r.valid()) return;
+  RenderSettings& render = ctx.scene.render;
+  const LoadLimits& limits = ctx.options.limits;
+  constexpr const char* kLimit = "the configured limit";
+  if (auto n = r.get("spp"))
+    if (auto v = readInteger(*n, 1, limits.maxSpp, kLimit)) render.spp = int(*v);
+  if (auto n = r.get("sampler"))
+    if (auto v = readEnum<SamplerType>(*n, {{"random", SamplerType::Random},
+                                            {"stratified", SamplerType::Stratified},
+                                            {"sobol", SamplerType::Sobol}}))
+      render.sampler = *v;
+  if (auto n = r.get("light_samples"))
+    if (auto v = readInteger(*n, 1, std::min<long long>(limits.maxLightSamples, INT_MAX), kLimit))
+      render.lightSamples = int(*v);
+  if (auto n = r.get("max_depth"))
+    if (auto v = readInteger(*n, 0, limits.maxDepth, kLimit)) render.maxDepth = int(*v);
+  if (auto n = r.get("min_weight"))
+    if (auto v = readFloat(*n, NumberRule::nonNegative())) render.minWeight = *v;
+  if (auto n = r.get("seed"))
+    if (auto v = readSeed(*n)) render.seed = *v;
+  if (auto n = r.get("target_error"); n && !n->value().is_null())
+    if (auto v = readFloat(*n, NumberRule::positive())) render.targetError = *v;
+  if (auto n = r.get("time_limit_s"); n && !n->value().is_null())
+    if (auto v = readNumber(*n, NumberRule::positive())) render.timeLimitS = *v;
+  r.reportUnknownKeys();
+}
+
+void parseCamera(LoadContext& ctx, const JsonNode& node) {
+  ObjectReader r(node);
+  if (!r.valid()) return;
+  CameraDesc& camera = ctx.scene.camera;
+  std::optional<Vec3> position, lookAt, up = camera.up;
+  if (auto n = r.require("position")) position = readVec3(*n);
+  auto lookAtNode = r.require("look_at");
+  if (lookAtNode) lookAt = readVec3(*lookAtNode);
+  auto upNode = r.get("up");
+  if (upNode) up = readNonzeroVec3(*upNode);
+  if (position && lookAt) {
+    if (*position == *lookAt) {
+      lookAtNode->fail("must differ from position (the view direction would be undefined), got " +
+                       describeJson(lookAtNode->value()));
+    } else if (up && upNode && nearlyParallel(*up, *lookAt - *position)) {
+      upNode->fail("must not be parallel to the view direction (look_at - position), got " +
+                   describeJson(upNode->value()));
+    } else if (up && !upNode && nearlyParallel(*up, *lookAt - *position)) {
+      // The default up is implied: name the key the user has to add.
+      ctx.issues.add(node.childPointer("up"),
+                     "the default [0, 1, 0] is parallel to the view direction (look_at - position); "
+                     "give an up vector");
+    }
+  }
+  if (position) camera.position = *position;
+  if (lookAt) camera.lookAt = *lookAt;
+  if (up) camera.up = *up;
+  if (auto n = r.get("fov_deg"))
+    if (auto v = readFloat(*n, NumberRule::open(0, 180))) camera.fovDeg = *v;
+  if (auto n = r.get("fov_axis"))
+    if (auto v = readEnum<FovAxis>(*n, {{"vertical", FovAxis::Vertical}, {"horizontal", FovAxis::Horizontal}}))
+      camera.fovAxis = *v;
+  r.reportUnknownKeys();
+}
+
+}  // namespace specula::api

@@ -1,0 +1,146 @@
+#include "core/embree/embree_scene.h"
+
+#include <limits>
+
+#include "core/embree/embree_device.h"
+#include "core/embree/user_geometry.h"
+
+namespace specula {
+namespace {
+
+RTCScene asScene(RTCSceneTy* s) { return s; }
+
+void setRay(RTCRay& r, const Ray& ray, float tmin, float tmax) {
+  r.org_x = ray.o.x; r.org_y = ray.o.y; r.org_z = ray.o.z;
+  r.dir_x = ray.d.x; r.dir_y = ray.d.y; r.dir_z = ray.d.z;
+  r.tnear = tmin;
+  r.tfar = tmax;
+  r.time = 0;
+  r.mask = 0xffffffffu;
+  r.id = 0;
+  r.flags = 0;
+}
+
+}  // namespace
+
+EmbreeScene::EmbreeScene(GeometrySet geometry) : geometry_(std::move(geometry)) {
+  RTCDevice device = EmbreeDevice::shared().get();
+  scene_ = rtcNewScene(device);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  for (int i = 0; i < int(geometry_.meshes.size()); ++i) {
+    // Embree reads vertex buffers 16 bytes at a time: keep one vertex of spare capacity behind
+    // the last so that read stays inside our allocation.
+    auto& positions = geometry_.meshes[i].positions;
+    if (positions.empty()) continue;
+    positions.push_back(positions.back());
+    positions.pop_back();
+    attachMesh(i);
+  }
+  attachShapes(geometry_.spheres, GeomKind::Spheres, false);
+  attachShapes(geometry_.ellipsoids, GeomKind::Ellipsoids, false);
+  attachShapes(geometry_.planes, GeomKind::Planes, false);
+  attachShapes(geometry_.rectangles, GeomKind::Rectangles, false);
+  attachShapes(geometry_.areaLights, GeomKind::AreaLights, true);
+  rtcCommitScene(scene_);
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (scene_) rtcReleaseScene(asScene(scene_));
+}
+
+void EmbreeScene::attachMesh(int meshIndex) {
+  const TriangleMesh& mesh = geometry_.meshes[meshIndex];
+  if (mesh.indices.empty()) return;
+  RTCDevice device = EmbreeDevice::shared().get();
+  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // Shared buffers: Embree reads our arrays in place (Vec3 is 3 packed floats).
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
+                             sizeof(Vec3), mesh.positions.size());
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(), 0,
+                             sizeof(uint32_t) * 3, mesh.indices.size());
+  rtcCommitGeometry(g);
+  const unsigned id = rtcAttachGeometry(scene_, g);
+  rtcReleaseGeometry(g);
+  if (geoms_.size() <= id) geoms_.resize(id + 1);
+  geoms_[id] = {GeomKind::Mesh, meshIndex};
+}
+
+template <class Shape>
+void EmbreeScene::attachShapes(const ShapeGroup<Shape>& group, GeomKind kind, bool skipForShadows) {
+  if (group.empty()) return;
+  hasUserGeometry_ = hasUserGeometry_ || kind != GeomKind::AreaLights;
+  RTCDevice device = EmbreeDevice::shared().get();
+  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(g, unsigned(group.shapes.size()));
+  rtcSetGeometryUserData(g, const_cast<ShapeGroup<Shape>*>(&group));
+  rtcSetGeometryBoundsFunction(g, detail::shapeBounds<Shape>, nullptr);
+  if (skipForShadows) {
+    rtcSetGeometryIntersectFunction(g, detail::shapeIntersect<Shape, true>);
+    rtcSetGeometryOccludedFunction(g, detail::shapeOccluded<Shape, true>);
+  } else {
+    rtcSetGeometryIntersectFunction(g, detail::shapeIntersect<Shape, false>);
+    rtcSetGeometryOccludedFunction(g, detail::shapeOccluded<Shape, false>);
+  }
+  rtcCommitGeometry(g);
+  const unsigned id = rtcAttachGeometry(scene_, g);
+  rtcReleaseGeometry(g);
+  if (geoms_.size() <= id) geoms_.resize(id + 1);
+  geoms_[id] = {kind, -1};
+}
+
+bool EmbreeScene::intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit) const {
+  detail::TraceContext ctx;
+  rtcInitIntersectContext(&ctx.base);
+  if (kind == RayKind::Camera) ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  ctx.kind = kind;
+  RTCRayHit rh;
+  setRay(rh.ray, ray, tmin, tmax);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(asScene(scene_), &ctx.base, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  hit.t = rh.ray.tfar;
+  hit.geomID = rh.hit.geomID;
+  hit.primID = rh.hit.primID;
+  hit.u = rh.hit.u;
+  hit.v = rh.hit.v;
+  return true;
+}
+
+bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax) const {
+  detail::TraceContext ctx;
+  rtcInitIntersectContext(&ctx.base);
+  ctx.kind = RayKind::Shadow;
+  RTCRay r;
+  setRay(r, ray, tmin, tmax);
+  rtcOccluded1(asScene(scene_), &ctx.base, &r);
+  return r.tfar < 0;  // Embree sets tfar = -inf on any hit
+}
+
+SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray) const {
+  const GeomInfo& g = geoms_[hit.geomID];
+  switch (g.kind) {
+    case GeomKind::Mesh: return triangleSurface(geometry_.meshes[g.mesh], hit.primID, hit.u, hit.v);
+    case GeomKind::Spheres: return geometry_.spheres.shapes[hit.primID].surface(ray, hit.t);
+    case GeomKind::Ellipsoids: return geometry_.ellipsoids.shapes[hit.primID].surface(ray, hit.t);
+    case GeomKind::Planes: return geometry_.planes.shapes[hit.primID].surface(ray, hit.t);
+    case GeomKind::Rectangles: return geometry_.rectangles.shapes[hit.primID].surface(ray, hit.t);
+    case GeomKind::AreaLights: return geometry_.areaLights.shapes[hit.primID].surface(ray, hit.t);
+  }
+  return {};
+}
+
+HitTarget EmbreeScene::target(const HitRecord& hit) const {
+  const GeomInfo& g = geoms_[hit.geomID];
+  switch (g.kind) {
+    case GeomKind::Mesh: return {HitTarget::Kind::Object, geometry_.meshObjects[g.mesh]};
+    case GeomKind::Spheres: return {HitTarget::Kind::Object, geometry_.spheres.ids[hit.primID]};
+    case GeomKind::Ellipsoids: return {HitTarget::Kind::Object, geometry_.ellipsoids.ids[hit.primID]};
+    case GeomKind::Planes: return {HitTarget::Kind::Object, geometry_.planes.ids[hit.primID]};
+    case GeomKind::Rectangles: return {HitTarget::Kind::Object, geometry_.rectangles.ids[hit.primID]};
+    case GeomKind::AreaLights: return {HitTarget::Kind::AreaLight, geometry_.areaLights.ids[hit.primID]};
+  }
+  return {HitTarget::Kind::Object, -1};
+}
+
+}  // namespace specula

@@ -1,0 +1,63 @@
+#pragma once
+// One Embree scene per job: built and committed once, then traced read-only from every render
+// thread. Hits are two-phase: Embree (and our user-geometry callbacks) find only t and the
+// primitive; surface() rebuilds p, normals, uv and tangents once, for the closest hit.
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "core/embree/geometry_set.h"
+#include "core/geometry/ray.h"
+#include "core/geometry/surface_hit.h"
+
+struct RTCSceneTy;
+
+namespace specula {
+
+enum class RayKind : uint8_t { Camera, Secondary, Shadow };
+
+struct HitRecord {
+  float t = 0;
+  uint32_t geomID = 0, primID = 0;
+  float u = 0, v = 0;  // triangle barycentrics
+};
+
+struct HitTarget {
+  enum class Kind : uint8_t { Object, AreaLight } kind;
+  int index;  // object index or light index
+};
+
+class EmbreeScene {
+ public:
+  explicit EmbreeScene(GeometrySet geometry);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // Closest hit with t in [tmin, tmax]. Shadow rays never see area lights.
+  bool intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit) const;
+  // Any hit in [tmin, tmax] (area lights ignored): opaque visibility.
+  bool occluded(const Ray& ray, float tmin, float tmax) const;
+
+  SurfaceHit surface(const HitRecord& hit, const Ray& ray) const;
+  HitTarget target(const HitRecord& hit) const;
+  const GeometrySet& geometry() const { return geometry_; }
+  bool hasUserGeometry() const { return hasUserGeometry_; }
+
+ private:
+  enum class GeomKind : uint8_t { Mesh, Spheres, Ellipsoids, Planes, Rectangles, AreaLights };
+  struct GeomInfo {
+    GeomKind kind;
+    int mesh = -1;  // index into geometry_.meshes for Mesh
+  };
+  void attachMesh(int meshIndex);
+  template <class Shape>
+  void attachShapes(const ShapeGroup<Shape>& group, GeomKind kind, bool skipForShadows);
+
+  GeometrySet geometry_;
+  std::vector<GeomInfo> geoms_;  // indexed by Embree geomID
+  RTCSceneTy* scene_ = nullptr;
+  bool hasUserGeometry_ = false;
+};
+
+}  // namespace specula

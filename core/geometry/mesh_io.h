@@ -1,0 +1,14 @@
+#pragma once
+// Loads OBJ (tinyobjloader) and PLY (ascii, binary little/big endian) meshes.
+// Throws std::runtime_error with a message that names the file and what is wrong.
+#include <string>
+
+#include "core/geometry/triangle_mesh.h"
+
+namespace specula {
+
+TriangleMesh loadMeshFile(const std::string& path);
+TriangleMesh loadObj(const std::string& path);
+TriangleMesh loadPly(const std::string& path);
+
+}  // namespace specula

@@ -1,0 +1,46 @@
+#pragma once
+// Rays, bounds and the error-bound ray-origin offset (pbrt-v4 OffsetRayOrigin, see
+// shared/NUMERICS.md): a secondary ray leaves a hit from a point pushed just past the hit's
+// floating-point error box, so no fixed epsilon has to fit every scale.
+#include <cmath>
+#include <limits>
+
+#include "core/math/vec.h"
+
+namespace specula {
+
+struct Ray {
+  Vec3 o, d;  // d need not be unit length; t is measured in units of |d|
+};
+
+struct Bounds3 {
+  Vec3 lo{std::numeric_limits<float>::infinity()};
+  Vec3 hi{-std::numeric_limits<float>::infinity()};
+  void extend(Vec3 p) { lo = min(lo, p); hi = max(hi, p); }
+  bool valid() const { return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z; }
+};
+
+// gamma(n) = n eps / (1 - n eps), eps = 2^-24: the bound on n rounded float operations.
+constexpr float gammaBound(int n) {
+  constexpr float eps = std::numeric_limits<float>::epsilon() * 0.5f;
+  return (n * eps) / (1 - n * eps);
+}
+
+// Next representable float towards +inf / -inf.
+inline float nextFloatUp(float v) { return std::nextafter(v, std::numeric_limits<float>::infinity()); }
+inline float nextFloatDown(float v) { return std::nextafter(v, -std::numeric_limits<float>::infinity()); }
+
+// Origin for a ray leaving the surface at p (error box pError, geometric normal ng) in direction w.
+inline Vec3 offsetRayOrigin(Vec3 p, Vec3 pError, Vec3 ng, Vec3 w) {
+  const float d = dot(abs(ng), pError);
+  Vec3 offset = ng * d;
+  if (dot(w, ng) < 0) offset = -offset;
+  Vec3 po = p + offset;
+  for (int i = 0; i < 3; ++i) {  // round away from p so the offset survives rounding
+    if (offset[i] > 0) po[i] = nextFloatUp(po[i]);
+    else if (offset[i] < 0) po[i] = nextFloatDown(po[i]);
+  }
+  return po;
+}
+
+}  // namespace specula

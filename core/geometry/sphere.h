@@ -1,0 +1,24 @@
+#pragma once
+// Sphere: stable quadratic (shared/NUMERICS.md), hit reprojected onto the surface.
+// uv: u = phi / (2 pi), v = theta / pi, theta measured from +y, phi = atan2(z, x) in [0, 2 pi).
+#include "core/geometry/ray.h"
+#include "core/geometry/surface_hit.h"
+
+namespace specula {
+
+class Sphere {
+ public:
+  Sphere(Vec3 center, float radius) : center_(center), radius_(radius) {}
+  Bounds3 bounds() const;
+  // Nearest t in (tmin, tmax) where the ray meets the surface.
+  bool intersect(const Ray& ray, float tmin, float tmax, float& tHit) const;
+  SurfaceHit surface(const Ray& ray, float tHit) const;
+  Vec3 center() const { return center_; }
+  float radius() const { return radius_; }
+
+ private:
+  Vec3 center_;
+  float radius_;
+};
+
+}  // namespace specula

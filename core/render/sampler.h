@@ -1,0 +1,36 @@
+#pragma once
+// Sample values for one camera sample of one pixel. Every value is a pure function of
+// (seed, pixel, sample index, dimension), so images are identical on any thread count.
+// Dimensions are keyed, not counted: a light sample at a given path vertex always uses the same
+// key, so pixel and light samples stay consistent whatever else the path did.
+#include <cstdint>
+
+#include "core/math/vec.h"
+#include "core/scene/scene_desc.h"
+
+namespace specula {
+
+class PixelSampler {
+ public:
+  PixelSampler(SamplerType type, uint64_t seed, uint32_t pixel, uint32_t sample, uint32_t spp)
+      : type_(type), seed_(seed), pixel_(pixel), sample_(sample), spp_(spp) {}
+
+  // Position inside the pixel, [0,1)^2.
+  Vec2 pixel2D() const;
+  // The j-th of `count` samples (per camera sample) for dimension `key` (e.g. light x path vertex).
+  Vec2 get2D(uint64_t key, uint32_t j, uint32_t count) const;
+
+ private:
+  uint32_t pattern(uint64_t key) const;
+  SamplerType type_;
+  uint64_t seed_;
+  uint32_t pixel_, sample_, spp_;
+};
+
+// Dimension keys: distinct for the pixel position and for each (light, path vertex).
+constexpr uint64_t kPixelDimension = 0;
+inline uint64_t lightDimension(int light, uint32_t pathId) {
+  return (uint64_t(pathId) << 24) ^ (uint64_t(light) + 1);
+}
+
+}  // namespace specula

@@ -1,0 +1,63 @@
+#pragma once
+// A scene ready to trace: the Embree scene built and committed once, the camera, materials,
+// textures and lights in the form the integrator reads, and which features the scene uses
+// (so a scene without transmission or area lights pays nothing for them).
+#include <memory>
+#include <vector>
+
+#include "core/embree/embree_scene.h"
+#include "core/geometry/rectangle.h"
+#include "core/render/camera.h"
+#include "core/scene/scene_desc.h"
+
+namespace specula {
+
+struct PointLight { Vec3 position; Color intensity; };
+struct DirectionalLight { Vec3 towardLight; Color irradiance; };  // unit vector against travel
+struct AreaLight {
+  Rectangle shape;
+  Color radiance;
+  bool twoSided;
+};
+
+struct SceneFeatures {
+  bool transmission = false;  // any material with transmit > 0: shadow rays must see through
+  bool areaLights = false;
+  bool textures = false;
+  bool normalMaps = false;
+  bool userGeometry = false;  // any analytic primitive (else triangles only)
+};
+
+class PreparedScene {
+ public:
+  explicit PreparedScene(const SceneDesc& desc);
+
+  const EmbreeScene& embree() const { return *embree_; }
+  const Camera& camera() const { return camera_; }
+  const ImageSettings& image() const { return image_; }
+  const RenderSettings& settings() const { return settings_; }
+  Color background() const { return background_; }
+  const std::vector<Material>& materials() const { return materials_; }
+  const std::vector<Texture>& textures() const { return textures_; }
+  const std::vector<int>& objectMaterials() const { return objectMaterials_; }
+  const std::vector<PointLight>& pointLights() const { return pointLights_; }
+  const std::vector<DirectionalLight>& directionalLights() const { return directionalLights_; }
+  const std::vector<AreaLight>& areaLights() const { return areaLights_; }
+  const SceneFeatures& features() const { return features_; }
+
+ private:
+  ImageSettings image_;
+  RenderSettings settings_;
+  Camera camera_;
+  Color background_;
+  std::vector<Material> materials_;
+  std::vector<Texture> textures_;
+  std::vector<int> objectMaterials_;
+  std::vector<PointLight> pointLights_;
+  std::vector<DirectionalLight> directionalLights_;
+  std::vector<AreaLight> areaLights_;  // index = area-light id seen in HitTarget
+  SceneFeatures features_;
+  std::unique_ptr<EmbreeScene> embree_;
+};
+
+}  // namespace specula

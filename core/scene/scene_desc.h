@@ -1,0 +1,94 @@
+#pragma once
+// The renderer's input: a scene fully resolved and validated (api/ fills it from JSON; core never
+// sees JSON). Defaults here are the defaults of shared/scene-format.md.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/geometry/triangle_mesh.h"
+#include "core/image/tonemap.h"
+#include "core/math/vec.h"
+#include "core/shading/texture.h"
+
+namespace specula {
+
+struct ImageSettings {
+  int width = 0, height = 0;
+  ImageFormat format = ImageFormat::Png;
+  float exposure = 1.0f;
+  Tonemap tonemap = Tonemap::Clamp;
+};
+
+enum class SamplerType { Random, Stratified, Sobol };
+
+struct RenderSettings {
+  int spp = 16;
+  SamplerType sampler = SamplerType::Stratified;
+  int lightSamples = 1;
+  int maxDepth = 8;
+  float minWeight = 0.001f;
+  uint64_t seed = 0;
+  std::optional<float> targetError;
+  std::optional<double> timeLimitS;
+};
+
+enum class FovAxis { Vertical, Horizontal };
+
+struct CameraDesc {
+  Vec3 position, lookAt, up{0, 1, 0};
+  float fovDeg = 40.0f;
+  FovAxis fovAxis = FovAxis::Vertical;
+};
+
+// A colour slot that is either a constant or a texture (index into SceneDesc::textures).
+struct ColorSource {
+  Color constant{0.5f};
+  int texture = -1;
+};
+
+struct Material {
+  ColorSource color;       // diffuse albedo rho_d
+  Color specular{0.0f};    // k_s
+  float shininess = 16.0f;
+  float reflect = 0.0f;
+  float transmit = 0.0f;
+  float ior = 1.5f;
+  bool fresnel = false;
+  int normalMap = -1;      // texture index, texels in raw [0,1]
+};
+
+struct SphereDesc { Vec3 center; float radius = 1; };
+struct EllipsoidDesc { Vec3 center; Vec3 axes[3]; };
+struct PlaneDesc { Vec3 point, normal{0, 1, 0}, uAxis{0, 0, 0}; Vec2 uvScale{1, 1}; };
+struct RectangleDesc { Vec3 corner, edgeU, edgeV; };
+struct MeshDesc { TriangleMesh mesh; };  // already transformed into world space
+
+struct ObjectDesc {
+  std::variant<SphereDesc, EllipsoidDesc, PlaneDesc, RectangleDesc, MeshDesc> shape;
+  int material = 0;  // index into SceneDesc::materials
+};
+
+struct PointLightDesc { Vec3 position; Color intensity{1.0f}; };              // W/sr
+struct DirectionalLightDesc { Vec3 direction{0, -1, 0}; Color irradiance{1.0f}; };
+struct AreaLightDesc {
+  Vec3 corner, edgeU, edgeV;
+  Color radiance{1.0f};
+  bool twoSided = false;
+  bool visible = true;
+};
+using LightDesc = std::variant<PointLightDesc, DirectionalLightDesc, AreaLightDesc>;
+
+struct SceneDesc {
+  ImageSettings image;
+  RenderSettings render;
+  CameraDesc camera;
+  Color background{0.0f};
+  std::vector<Texture> textures;
+  std::vector<Material> materials;
+  std::vector<ObjectDesc> objects;
+  std::vector<LightDesc> lights;
+};
+
+}  // namespace specula

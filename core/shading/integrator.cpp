@@ -1,0 +1,180 @@
+#include "core/shading/integrator.h"
+
+#include <limits>
+
+#include "core/shading/blinn_phong.h"
+#include "core/shading/fresnel.h"
+#include "core/shading/shading_normal.h"
+
+namespace specula {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kShadowTMax = 1.0f - 1e-4f;  // for unnormalised directions ending on a light
+constexpr int kMaxShadowCrossings = 64;
+
+}  // namespace
+
+struct Integrator::Shading {
+  SurfaceHit hit;
+  Vec3 ngF;  // geometric normal on the viewer's side
+  Vec3 nsF;  // shading normal on the viewer's side (normal-mapped, corrected)
+  Vec3 wo;   // towards the viewer, unit
+  Color rho;
+  const Material* material;
+};
+
+Color Integrator::radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats) const {
+  return trace(ray, RayKind::Camera, 0, 1.0f, 1, sampler, stats);
+}
+
+Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
+                        const PixelSampler& sampler, TraceStats& stats) const {
+  const EmbreeScene& embree = scene_.embree();
+  HitRecord rec;
+  ++stats.rays;
+  if (!embree.intersect(ray, 0.0f, kInf, kind, rec)) return scene_.background();
+
+  const HitTarget target = embree.target(rec);
+  if (target.kind == HitTarget::Kind::AreaLight) {
+    const AreaLight& light = scene_.areaLights()[target.index];
+    const bool front = dot(ray.d, light.shape.normal()) < 0.0f;
+    return (front || light.twoSided) ? light.radiance : Color(0.0f);
+  }
+
+  Shading sh;
+  sh.hit = embree.surface(rec, ray);
+  sh.material = &scene_.materials()[scene_.objectMaterials()[target.index]];
+  const Material& m = *sh.material;
+  sh.wo = -ray.d;
+  const bool outside = dot(sh.wo, sh.hit.ng) >= 0.0f;
+  sh.ngF = outside ? sh.hit.ng : -sh.hit.ng;
+  Vec3 ns = sh.hit.ns;
+  if (m.normalMap >= 0 && sh.hit.hasUV) ns = applyNormalMap(sh.hit, scene_.textures()[m.normalMap].eval(sh.hit.uv));
+  sh.nsF = outside ? ns : -ns;
+  if (sh.nsF != sh.ngF) sh.nsF = ensureValidReflection(sh.ngF, sh.wo, sh.nsF);
+  sh.rho = m.color.texture >= 0 ? scene_.textures()[m.color.texture].eval(sh.hit.uv) : m.color.constant;
+
+  Color result(0.0f);
+  const float diffuseWeight = 1.0f - m.reflect - m.transmit;
+  if (diffuseWeight > 0.0f) result += direct(sh, pathId, sampler, stats) * diffuseWeight;
+  if (depth >= scene_.settings().maxDepth) return result;
+
+  float reflectW = m.reflect, transmitW = 0.0f;
+  Vec3 wt;
+  if (m.transmit > 0.0f) {
+    const float eta = outside ? m.ior : 1.0f / m.ior;
+    Vec3 n = sh.nsF;
+    bool refracted = refractDirection(sh.wo, n, eta, wt);
+    if (refracted && dot(wt, sh.ngF) >= 0.0f) {  // the shading normal bent it out: use the true one
+      n = sh.ngF;
+      refracted = refractDirection(sh.wo, n, eta, wt);
+    }
+    if (!refracted) {
+      reflectW += m.transmit;  // total internal reflection
+    } else if (m.fresnel) {
+      const float f = fresnelDielectric(dot(n, sh.wo), eta);
+      reflectW += m.transmit * f;
+      transmitW = m.transmit * (1.0f - f);
+    } else {
+      transmitW = m.transmit;
+    }
+  }
+  const float minWeight = scene_.settings().minWeight;
+  if (reflectW > 0.0f && weight * reflectW >= minWeight) {
+    const Vec3 wr = reflect(sh.wo, sh.nsF);
+    const Ray r{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wr), wr};
+    result += trace(r, RayKind::Secondary, depth + 1, weight * reflectW, pathId * 2, sampler, stats) * reflectW;
+  }
+  if (transmitW > 0.0f && weight * transmitW >= minWeight) {
+    const Ray r{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wt), wt};
+    result += trace(r, RayKind::Secondary, depth + 1, weight * transmitW, pathId * 2 + 1, sampler, stats) *
+              transmitW;
+  }
+  return result;
+}
+
+Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats) const {
+  const Material& m = *sh.material;
+  const Vec3 p = sh.hit.p;
+  Color sum(0.0f);
+  auto brdf = [&](Vec3 wi) { return blinnPhong(sh.rho, m.specular, m.shininess, sh.nsF, sh.wo, wi); };
+
+  for (const PointLight& light : scene_.pointLights()) {
+    const Vec3 toLight = light.position - p;
+    const float d2 = lengthSquared(toLight);
+    if (!(d2 > 0.0f)) continue;
+    const Vec3 wi = toLight / std::sqrt(d2);
+    const float cosS = dot(sh.nsF, wi);
+    if (cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
+    const float v = visibilityTo(sh, light.position, stats);
+    if (v > 0.0f) sum += brdf(wi) * light.intensity * (cosS / d2 * v);
+  }
+  for (const DirectionalLight& light : scene_.directionalLights()) {
+    const Vec3 wi = light.towardLight;
+    const float cosS = dot(sh.nsF, wi);
+    if (cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
+    const Ray ray{offsetRayOrigin(p, sh.hit.pError, sh.hit.ng, wi), wi};
+    const float v = visibility(ray, kInf, stats);
+    if (v > 0.0f) sum += brdf(wi) * light.irradiance * (cosS * v);
+  }
+  const auto& areas = scene_.areaLights();
+  const uint32_t count = uint32_t(scene_.settings().lightSamples);
+  for (int li = 0; li < int(areas.size()); ++li) {
+    const AreaLight& light = areas[li];
+    const Rectangle& shape = light.shape;
+    Color acc(0.0f);
+    for (uint32_t j = 0; j < count; ++j) {
+      const Vec2 u = sampler.get2D(lightDimension(li, pathId), j, count);
+      const Vec3 y = shape.pointAt(u.x, u.y);
+      const Vec3 toLight = y - p;
+      const float d2 = lengthSquared(toLight);
+      if (!(d2 > 0.0f)) continue;
+      const Vec3 wi = toLight / std::sqrt(d2);
+      float cosL = -dot(wi, shape.normal());
+      if (light.twoSided) cosL = std::fabs(cosL);
+      const float cosS = dot(sh.nsF, wi);
+      if (cosL <= 0.0f || cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
+      const float v = visibilityTo(sh, y, stats);
+      if (v > 0.0f) acc += brdf(wi) * light.radiance * (cosS * cosL / d2 * shape.area() * v);
+    }
+    sum += acc / float(count);
+  }
+  return sum;
+}
+
+float Integrator::visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const {
+  const Vec3 origin = offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, target - sh.hit.p);
+  return visibility(Ray{origin, target - origin}, kShadowTMax, stats);
+}
+
+float Integrator::visibility(const Ray& ray, float tmax, TraceStats& stats) const {
+  if (!scene_.features().transmission) {
+    ++stats.rays;
+    return scene_.embree().occluded(ray, 0.0f, tmax) ? 0.0f : 1.0f;
+  }
+  return transmittance(ray, tmax, stats);
+}
+
+float Integrator::transmittance(Ray ray, float tmax, TraceStats& stats) const {
+  // Shadow rays are not bent: walk the segment surface by surface, multiplying transmit weights.
+  const EmbreeScene& embree = scene_.embree();
+  const Vec3 target = ray.o + ray.d * tmax;
+  float t = 1.0f;
+  for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
+    HitRecord rec;
+    ++stats.rays;
+    if (!embree.intersect(ray, 0.0f, tmax, RayKind::Shadow, rec)) return t;
+    const HitTarget what = embree.target(rec);
+    const Material& m = scene_.materials()[scene_.objectMaterials()[what.index]];
+    if (m.transmit <= 0.0f) return 0.0f;
+    t *= m.transmit;
+    const SurfaceHit hit = embree.surface(rec, ray);
+    ray.o = offsetRayOrigin(hit.p, hit.pError, hit.ng, ray.d);
+    if (std::isfinite(tmax)) tmax = dot(target - ray.o, ray.d) / lengthSquared(ray.d);
+    if (tmax <= 0.0f) return t;
+  }
+  return t;
+}
+
+}  // namespace specula

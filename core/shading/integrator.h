@@ -1,0 +1,37 @@
+#pragma once
+// The Whitted integrator of shared/scene-format.md:
+//   L = (1 - r - t) direct + r L(mirror) + t L(refracted),
+// with exact Fresnel when asked, total internal reflection, transparent shadows (product of the
+// transmit weights crossed) and area lights sampled light_samples times per shading point.
+#include <cstdint>
+
+#include "core/render/sampler.h"
+#include "core/scene/prepared_scene.h"
+
+namespace specula {
+
+struct TraceStats {
+  uint64_t rays = 0;  // every ray handed to Embree: camera, shadow and secondary
+};
+
+class Integrator {
+ public:
+  explicit Integrator(const PreparedScene& scene) : scene_(scene) {}
+  // Radiance along a camera ray.
+  Color radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats) const;
+
+ private:
+  struct Shading;  // the hit being shaded, oriented towards the viewer
+  Color trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
+              const PixelSampler& sampler, TraceStats& stats) const;
+  Color direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats) const;
+  // Fraction of light that reaches the shading point from `target` (a point on a light).
+  float visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const;
+  // Fraction of light that passes along the ray for t in [0, tmax].
+  float visibility(const Ray& ray, float tmax, TraceStats& stats) const;
+  float transmittance(Ray ray, float tmax, TraceStats& stats) const;
+
+  const PreparedScene& scene_;
+};
+
+}  // namespace specula

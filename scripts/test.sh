@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Quick start, second command: installs what is missing, builds, runs the whole test suite.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+./scripts/build.sh -DSPECULA_WERROR=ON
+ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --parallel "$(nproc)" --timeout 900

@@ -1,0 +1,72 @@
+// The Embree adapter: errors raise, the infinite plane survives Embree's finite-bounds rule,
+// visible area lights are seen by camera rays but never block shadow rays.
+#include <gtest/gtest.h>
+
+#include <embree3/rtcore.h>
+
+#include "core/embree/embree_device.h"
+#include "core/embree/embree_scene.h"
+
+namespace specula {
+namespace {
+
+TEST(EmbreeSceneTest, DeviceErrorsRaise) {
+  RTCDevice dev = EmbreeDevice::shared().get();
+  EXPECT_THROW(rtcNewGeometry(dev, RTCGeometryType(12345)), EmbreeError);
+}
+
+TEST(EmbreeSceneTest, InfinitePlaneIsHitFarAway) {
+  GeometrySet g;
+  g.planes.add(Plane({0, -1, 0}, {0, 1, 0}, {0, 0, 0}, {1, 1}), 0);
+  const EmbreeScene scene(std::move(g));
+  HitRecord hit;
+  // Grazing ray that meets the plane 1e6 units away.
+  const Ray r{{0, 0, 0}, normalize(Vec3(1, -1e-6f, 0))};
+  ASSERT_TRUE(scene.intersect(r, 0, 1e30f, RayKind::Camera, hit));
+  EXPECT_NEAR(hit.t, 1e6f, 1e6f * 1e-3f);
+  EXPECT_FALSE(scene.intersect({{0, 0, 0}, {0, 1, 0}}, 0, 1e30f, RayKind::Camera, hit));
+  EXPECT_TRUE(scene.occluded({{5e5f, 3, -7e5f}, {0, -1, 0}}, 0, 1e30f));
+  EXPECT_EQ(scene.target(hit).kind, HitTarget::Kind::Object);
+}
+
+TEST(EmbreeSceneTest, AreaLightsAreSeenButNeverBlockShadowRays) {
+  GeometrySet g;
+  g.areaLights.add(Rectangle({-1, 2, -1}, {2, 0, 0}, {0, 0, 2}), 3);
+  g.spheres.add(Sphere({0, -3, 0}, 1), 0);
+  const EmbreeScene scene(std::move(g));
+  HitRecord hit;
+  const Ray up{{0, 0, 0}, {0, 1, 0}};
+  ASSERT_TRUE(scene.intersect(up, 0, 1e30f, RayKind::Camera, hit));
+  EXPECT_EQ(scene.target(hit).kind, HitTarget::Kind::AreaLight);
+  EXPECT_EQ(scene.target(hit).index, 3);
+  EXPECT_NEAR(hit.t, 2.0f, 1e-5);
+  EXPECT_FALSE(scene.intersect(up, 0, 1e30f, RayKind::Shadow, hit));
+  EXPECT_FALSE(scene.occluded(up, 0, 1e30f));
+  EXPECT_TRUE(scene.occluded({{0, 0, 0}, {0, -1, 0}}, 0, 1e30f));
+  EXPECT_FALSE(scene.occluded({{0, 0, 0}, {0, -1, 0}}, 0, 1.5f));  // tmax respected
+}
+
+TEST(EmbreeSceneTest, TriangleMeshHitRebuildsTheSurface) {
+  GeometrySet g;
+  TriangleMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.uvs = {{0, 0}, {1, 0}, {0, 1}};
+  m.indices = {{0, 1, 2}};
+  g.meshes.push_back(m);
+  g.meshObjects.push_back(5);
+  const EmbreeScene scene(std::move(g));
+  HitRecord hit;
+  const Ray r{{0.25f, 0.5f, 2}, {0, 0, -1}};
+  ASSERT_TRUE(scene.intersect(r, 0, 1e30f, RayKind::Camera, hit));
+  EXPECT_EQ(scene.target(hit).index, 5);
+  const SurfaceHit s = scene.surface(hit, r);
+  EXPECT_NEAR(s.p.x, 0.25f, 1e-6);
+  EXPECT_NEAR(s.p.y, 0.5f, 1e-6);
+  EXPECT_NEAR(s.p.z, 0.0f, 1e-6);
+  EXPECT_NEAR(s.uv.x, 0.25f, 1e-6);
+  EXPECT_NEAR(s.uv.y, 0.5f, 1e-6);
+  EXPECT_NEAR(s.ng.z, 1.0f, 1e-6);
+}
+
+}  // namespace
+}  // namespace specula

@@ -1,0 +1,76 @@
+// Sampler properties: CMJ is a stratified permutation, values are deterministic in
+// (seed, pixel, sample, dimension), and estimates of a known integral converge faster when stratified.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "core/render/stratify.h"
+#include "core/render/sampler.h"
+
+namespace specula {
+namespace {
+
+TEST(SamplerTest, PermutationIsABijection) {
+  for (uint32_t l : {1u, 2u, 7u, 16u, 100u, 1023u}) {
+    std::set<uint32_t> seen;
+    for (uint32_t i = 0; i < l; ++i) seen.insert(permuteIndex(i, l, 1234567u));
+    EXPECT_EQ(seen.size(), l);
+    EXPECT_LT(*seen.rbegin(), l);
+  }
+}
+
+TEST(SamplerTest, JitteredPointsFillDistinctCells) {
+  for (uint32_t n : {4u, 16u, 30u, 64u, 100u}) {
+    const uint32_t m = uint32_t(std::ceil(std::sqrt(double(n)))), rows = (n + m - 1) / m;
+    std::set<uint32_t> cells;
+    for (uint32_t s = 0; s < n; ++s) {
+      const Vec2 p = jitteredSample(s, n, 99u);
+      ASSERT_GE(p.x, 0.0f);
+      ASSERT_LT(p.x, 1.0f);
+      ASSERT_GE(p.y, 0.0f);
+      ASSERT_LT(p.y, 1.0f);
+      cells.insert(uint32_t(p.x * m) + m * uint32_t(p.y * rows));
+    }
+    EXPECT_EQ(cells.size(), n) << "one point per cell, n=" << n;
+  }
+}
+
+TEST(SamplerTest, DeterministicAndDistinctAcrossPixels) {
+  const PixelSampler a(SamplerType::Stratified, 3, 10, 2, 16), b(SamplerType::Stratified, 3, 10, 2, 16);
+  const PixelSampler c(SamplerType::Stratified, 3, 11, 2, 16), d(SamplerType::Stratified, 4, 10, 2, 16);
+  EXPECT_EQ(a.pixel2D().x, b.pixel2D().x);
+  EXPECT_EQ(a.get2D(5, 1, 4).y, b.get2D(5, 1, 4).y);
+  EXPECT_NE(a.pixel2D().x, c.pixel2D().x);
+  EXPECT_NE(a.pixel2D().x, d.pixel2D().x);
+}
+
+// RMS error over many pixels of the estimate of the integral of f over [0,1]^2.
+double rmsError(SamplerType type, uint32_t spp, double (*f)(Vec2), double truth) {
+  double se = 0;
+  const int trials = 400;
+  for (int p = 0; p < trials; ++p) {
+    double est = 0;
+    for (uint32_t s = 0; s < spp; ++s) est += f(PixelSampler(type, 1, uint32_t(p), s, spp).pixel2D());
+    est /= spp;
+    se += (est - truth) * (est - truth);
+  }
+  return std::sqrt(se / trials);
+}
+
+double smooth(Vec2 u) { return u.x * u.y; }                   // integral 1/4
+double disk(Vec2 u) { return (u.x * u.x + u.y * u.y) < 1.0 ? 1.0 : 0.0; }  // integral pi/4
+
+TEST(SamplerTest, ConvergenceRatesOnKnownIntegrals) {
+  // Random: N^-1/2. Stratified: about N^-1 (smooth) and N^-3/4 (an edge) or better.
+  const double r16 = rmsError(SamplerType::Random, 16, smooth, 0.25), r256 = rmsError(SamplerType::Random, 256, smooth, 0.25);
+  EXPECT_NEAR(std::log2(r16 / r256) / 4.0, 0.5, 0.15);  // slope in log2 N (16x more samples)
+  const double s16 = rmsError(SamplerType::Stratified, 16, smooth, 0.25), s256 = rmsError(SamplerType::Stratified, 256, smooth, 0.25);
+  EXPECT_GT(std::log2(s16 / s256) / 4.0, 0.85);
+  const double e16 = rmsError(SamplerType::Stratified, 16, disk, M_PI / 4), e256 = rmsError(SamplerType::Stratified, 256, disk, M_PI / 4);
+  EXPECT_GT(std::log2(e16 / e256) / 4.0, 0.65);
+  EXPECT_LT(s256, r256 / 5);
+}
+
+}  // namespace
+}  // namespace specula
