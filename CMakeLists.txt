@@ -32,6 +32,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 add_subdirectory(core)
 add_subdirectory(api)
 add_subdirectory(server)
+add_subdirectory(tools)
 
 if(SPECULA_BUILD_TESTS)
   enable_testing()

@@ -29,6 +29,14 @@ std::optional<std::string> closestMatch(std::string_view word, const std::vector
   if (word.size() > 64) return std::nullopt;
   std::optional<std::string> best;
   int bestDistance = 3;  // accept at most 2 edits
+  // A shortened or lengthened name ("rotate" for "rotate_deg") is a match too.
+  if (word.size() >= 3) {
+    for (const std::string& c : candidates) {
+      const bool prefix = c.size() > word.size() ? c.compare(0, word.size(), word) == 0
+                                                 : word.compare(0, c.size(), c) == 0 && c.size() >= 3;
+      if (prefix && c != word) return c;
+    }
+  }
   for (const std::string& c : candidates) {
     if (c.size() > 64) continue;
     const int dist = editDistance(word, c);

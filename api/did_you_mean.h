@@ -10,7 +10,8 @@ namespace specula::api {
 // Edit distance (insert, delete, substitute, swap of neighbours), case-insensitive.
 int editDistance(std::string_view a, std::string_view b);
 
-// The closest candidate within a small distance (<= 2, and less than the word's length), if any.
+// A candidate the word is a prefix of (or that is a prefix of the word), else the closest one
+// within a small distance (<= 2, and less than the word's length), if any.
 std::optional<std::string> closestMatch(std::string_view word, const std::vector<std::string>& candidates);
 
 // "a, b, c"

@@ -49,6 +49,8 @@ void describeInto(const nlohmann::json& value, int depth, std::string& out) {
   if (value.is_number_float() && !std::isfinite(value.get<double>())) {
     const double v = value.get<double>();
     out += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");  // dump() would print null
+  } else if (value.is_number_float()) {
+    out += formatNumber(value.get<double>());  // -1.0 reads as -1, like the contract's examples
   } else if (value.is_array() || value.is_object()) {
     const bool isArray = value.is_array();
     out += isArray ? '[' : '{';
@@ -85,6 +87,12 @@ std::string formatNumber(double value) {
     return buf;
   }
   return dumpSafe(nlohmann::json(value));
+}
+
+std::string formatRounded(double value, int significantDigits) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", significantDigits, value);
+  return buf;
 }
 
 std::string quote(std::string_view text) { return shorten(dumpSafe(nlohmann::json(std::string(text)))); }

@@ -34,6 +34,8 @@ std::string escapePointerToken(std::string_view key);
 std::string describeJson(const nlohmann::json& value);
 // A bound or a computed figure in a message: integers without a decimal point, else shortest form.
 std::string formatNumber(double value);
+// A computed figure rounded for reading ("%.*g"): 0.1 + 0.2 reads 0.3, a cosine 0.7071.
+std::string formatRounded(double value, int significantDigits = 6);
 // A string value quoted as JSON (control characters escaped), shortened when long.
 std::string quote(std::string_view text);
 

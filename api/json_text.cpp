@@ -26,6 +26,13 @@ std::string pointerOf(const std::vector<Frame>& stack) {
   return out;
 }
 
+// The message without nlohmann's "[json.exception.x.nnn] " prefix.
+std::string detail(const json::exception& e) {
+  const std::string what = e.what();
+  const size_t end = what.find("] ");
+  return end != std::string::npos ? what.substr(end + 2) : what;
+}
+
 std::string syntaxMessage(const json::parse_error& e) {
   // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
   const std::string what = e.what();
@@ -69,9 +76,14 @@ bool parseJsonText(std::string_view text, json& out, std::vector<SceneIssue>& is
     return true;
   } catch (const json::parse_error& e) {
     issues.assign(1, {"", syntaxMessage(e)});
+  } catch (const json::out_of_range& e) {
+    // A number beyond double range (1e999): nlohmann stops there, inside the value being read.
+    issues.assign(1, {pointerOf(stack), "must be a finite number (" + detail(e) + ")"});
   } catch (const TooDeep&) {
     issues.assign(1, {pointerOf(stack), "nesting deeper than " + std::to_string(kMaxJsonDepth) +
                                             " levels (no scene needs that)"});
+  } catch (const json::exception& e) {
+    issues.assign(1, {pointerOf(stack), "invalid JSON: " + detail(e)});
   }
   return false;
 }

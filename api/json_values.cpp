@@ -60,7 +60,13 @@ std::optional<float> readFloat(const JsonNode& node, NumberRule rule) {
     return std::nullopt;
   }
   if (!checkRule(node, *d, rule)) return std::nullopt;
-  return float(*d);
+  // 1e-50 is > 0 but rounds to 0.0f: the rule must hold for the value actually stored.
+  const float f = float(*d);
+  if (!rule.accepts(double(f))) {
+    node.fail("must be " + rule.describe() + " in single precision, got " + describeJson(node.value()));
+    return std::nullopt;
+  }
+  return f;
 }
 
 std::optional<long long> readInteger(const JsonNode& node, long long lo, long long hi, const char* hiNote) {

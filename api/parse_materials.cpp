@@ -33,7 +33,7 @@ void parseMaterialBody(LoadContext& ctx, const JsonNode& node, MaterialSpec& spe
     // A tiny tolerance so that 0.3 + 0.7 written in decimal is accepted.
     if (*reflect + *transmit > 1.0 + 1e-9) {
       node.fail("reflect + transmit must be <= 1, got " + formatNumber(*reflect) + " + " +
-                formatNumber(*transmit) + " = " + formatNumber(*reflect + *transmit));
+                formatNumber(*transmit) + " = " + formatRounded(*reflect + *transmit));
     }
     m.reflect = float(*reflect);
     m.transmit = float(*transmit);

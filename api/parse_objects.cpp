@@ -45,7 +45,7 @@ std::optional<Shape> parseEllipsoid(ObjectReader& r, LoadContext&) {
     for (int j = i + 1; j < 3; ++j) {
       if (!nearlyOrthogonal(e.axes[i], e.axes[j])) {
         axesNode->fail("the semi-axes must be mutually orthogonal, but axes " + std::to_string(i) + " and " +
-                       std::to_string(j) + " have cosine " + formatNumber(cosineBetween(e.axes[i], e.axes[j])));
+                       std::to_string(j) + " have cosine " + formatRounded(cosineBetween(e.axes[i], e.axes[j]), 4));
         return std::nullopt;
       }
     }

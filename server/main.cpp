@@ -1,5 +1,4 @@
-// specula: the one executable. Subcommands render and validate (serve and healthcheck arrive with
-// the HTTP server).
+// specula: the one executable. Subcommands render, validate, serve (the HTTP server) and healthcheck.
 #include <cstdio>
 #include <cstring>
 
@@ -13,8 +12,10 @@ constexpr const char* kHelp =
     "usage:\n"
     "  specula render SCENE.json -o OUT.png|OUT.exr [--spp N] [--threads N] [--seed N] [--assets-dir DIR]\n"
     "  specula validate SCENE.json [--assets-dir DIR]\n"
+    "  specula serve [--port N] [--workers N] [--data-dir DIR] ... (specula serve --help lists all)\n"
+    "  specula healthcheck [--host H] [--port P]\n"
     "\n"
-    "The scene format is documented in docs/scene-format.md.\n";
+    "The scene format is documented in docs/scene-format.md, the HTTP API in api/openapi.yaml.\n";
 
 }  // namespace
 
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
   const char* cmd = argv[1];
   if (!std::strcmp(cmd, "render")) return specula::cli::runRender(argc, argv);
   if (!std::strcmp(cmd, "validate")) return specula::cli::runValidate(argc, argv);
+  if (!std::strcmp(cmd, "serve")) return specula::cli::runServe(argc, argv);
+  if (!std::strcmp(cmd, "healthcheck")) return specula::cli::runHealthcheck(argc, argv);
   std::fprintf(stderr, "specula: unknown command \"%s\"\n\n%s", cmd, kHelp);
   return 2;
 }

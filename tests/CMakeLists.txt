@@ -18,3 +18,7 @@ specula_test_folder(unit_tests unit)
 specula_test_folder(accuracy_tests accuracy)
 specula_test_folder(robustness_tests robustness)
 specula_test_folder(cli_tests cli)
+specula_test_folder(server_tests server)
+# End to end: a real `specula serve` on loopback, talked to with httplib's client.
+target_link_libraries(server_tests PRIVATE PkgConfig::HTTPLIB)
+add_dependencies(server_tests specula)

@@ -1,5 +1,6 @@
 // Ellipsoid: the ray goes to the unit-sphere frame through M^-1 (unnormalised, so t is unchanged),
 // meets the unit sphere with the stable quadratic, and the hit is reprojected and mapped back.
+// Everything runs in double (see ellipsoid.h): thin needles and pancakes stay self-consistent.
 #include "core/geometry/ellipsoid.h"
 
 #include <cmath>
@@ -8,7 +9,10 @@ namespace specula {
 
 namespace {
 
-constexpr float kTwoPi = 2.0f * kPi;
+constexpr double kTwoPiD = 6.283185307179586476925286766559;
+constexpr double kPiD = 3.141592653589793238462643383279;
+
+inline double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 }  // namespace
 
@@ -20,14 +24,32 @@ Ellipsoid::Ellipsoid(Vec3 center, Vec3 axis0, Vec3 axis1, Vec3 axis2) : center_(
     const float l2 = lengthSquared(axis_[i]);
     invAxis_[i] = (l2 > 0.0f) ? axis_[i] / l2 : Vec3(0.0f);
   }
+  // Exact-to-double inverse of M (columns = axes): rows of M^-1 are cross products of columns / det.
+  const double c[3][3] = {{axis0.x, axis0.y, axis0.z}, {axis1.x, axis1.y, axis1.z}, {axis2.x, axis2.y, axis2.z}};
+  auto crossD = [](const double a[3], const double b[3], double* o) {
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+  };
+  crossD(c[1], c[2], inv_[0]);
+  crossD(c[2], c[0], inv_[1]);
+  crossD(c[0], c[1], inv_[2]);
+  const double det = dot3(c[0], inv_[0]);
+  valid_ = det != 0.0 && std::isfinite(det);
+  for (auto& row : inv_)
+    for (double& x : row) x = valid_ ? x / det : 0.0;
+  if (valid_)
+    for (auto& row : inv_)
+      for (double x : row) valid_ = valid_ && std::isfinite(x);
 }
 
 Bounds3 Ellipsoid::bounds() const {
   // Support of the ellipsoid along world axis j: |M^T e_j| = sqrt(sum_i a_i[j]^2).
   Vec3 half;
   for (int j = 0; j < 3; ++j) {
-    const float s = axis_[0][j] * axis_[0][j] + axis_[1][j] * axis_[1][j] + axis_[2][j] * axis_[2][j];
-    half[j] = std::sqrt(s);
+    const double s = double(axis_[0][j]) * axis_[0][j] + double(axis_[1][j]) * axis_[1][j] +
+                     double(axis_[2][j]) * axis_[2][j];
+    half[j] = float(std::sqrt(s));
   }
   half = half * (1.0f + 8.0f * gammaBound(1)) + abs(center_) * gammaBound(2);
   Bounds3 b;
@@ -37,71 +59,96 @@ Bounds3 Ellipsoid::bounds() const {
 }
 
 bool Ellipsoid::intersect(const Ray& ray, float tmin, float tmax, float& tHit) const {
-  const Vec3 fw = ray.o - center_;
-  const Vec3 f = toLocal(fw);
-  const Vec3 d = toLocal(ray.d);
-  const float a = dot(d, d);
-  if (!(a > 0.0f) || !std::isfinite(a)) return false;
-  const float bp = dot(f, d);
-  const float c = dot(f, f) - 1.0f;
+  if (!valid_) return false;
+  const double fw[3] = {double(ray.o.x) - center_.x, double(ray.o.y) - center_.y, double(ray.o.z) - center_.z};
+  const double dw[3] = {ray.d.x, ray.d.y, ray.d.z};
+  double f[3], d[3];
+  toLocalD(fw, f);
+  toLocalD(dw, d);
+  const double a = dot3(d, d);
+  if (!(a > 0.0) || !std::isfinite(a)) return false;
+  const double bp = dot3(f, d);
+  const double c = dot3(f, f) - 1.0;
   // Stable discriminant as for the sphere: perpendicular-distance form outside, b'^2 - a c
   // (no cancellation, never negative) from inside.
-  float disc;
-  if (c < 0.0f) {
+  double disc;
+  if (c < 0.0) {
     disc = bp * bp - a * c;
   } else {
-    const Vec3 perp = f - d * (bp / a);
-    const float len = length(perp);
-    disc = a * (1.0f - len) * (1.0f + len);
+    const double k = bp / a;
+    const double perp[3] = {f[0] - k * d[0], f[1] - k * d[1], f[2] - k * d[2]};
+    const double len = std::sqrt(dot3(perp, perp));
+    disc = a * (1.0 - len) * (1.0 + len);
   }
-  if (!(disc >= 0.0f)) return false;
-  const float q = -(bp + std::copysign(std::sqrt(disc), bp));
-  float t0 = q / a;
-  float t1 = (q != 0.0f) ? c / q : t0;
+  if (!(disc >= 0.0)) return false;
+  const double q = -(bp + std::copysign(std::sqrt(disc), bp));
+  double t0 = q / a;
+  double t1 = (q != 0.0) ? c / q : t0;
   if (t0 > t1) std::swap(t0, t1);
-  if (t0 > tmin && t0 < tmax) {
-    tHit = t0;
-    return true;
-  }
-  if (t1 > tmin && t1 < tmax) {
-    tHit = t1;
-    return true;
+  for (double t : {t0, t1}) {
+    const float tf = float(t);
+    if (tf > tmin && tf < tmax) {
+      tHit = tf;
+      return true;
+    }
   }
   return false;
 }
 
 SurfaceHit Ellipsoid::surface(const Ray& ray, float tHit) const {
   SurfaceHit h;
-  // Local hit on the unit sphere, reprojected.
-  Vec3 pl = toLocal(ray.o - center_) + toLocal(ray.d) * tHit;
-  const float len = length(pl);
-  pl = (len > 0.0f && std::isfinite(len)) ? pl / len : Vec3(0.0f, 1.0f, 0.0f);
-  const Vec3 t0 = axis_[0] * pl.x, t1 = axis_[1] * pl.y, t2 = axis_[2] * pl.z;
-  h.p = center_ + t0 + t1 + t2;
-  h.pError = (abs(center_) + abs(t0) + abs(t1) + abs(t2)) * gammaBound(7);
-  // Normal = M^-T p' = sum_i p'_i a_i / |a_i|^2.
-  const Vec3 n = invAxis_[0] * pl.x + invAxis_[1] * pl.y + invAxis_[2] * pl.z;
-  h.ng = safeNormalize(n, safeNormalize(h.p - center_, Vec3(0.0f, 1.0f, 0.0f)));
+  // Local hit on the unit sphere, reprojected (in double).
+  const double pw[3] = {double(ray.o.x) - center_.x + double(tHit) * ray.d.x,
+                        double(ray.o.y) - center_.y + double(tHit) * ray.d.y,
+                        double(ray.o.z) - center_.z + double(tHit) * ray.d.z};
+  double pl[3];
+  toLocalD(pw, pl);
+  const double len = std::sqrt(dot3(pl, pl));
+  if (len > 0.0 && std::isfinite(len)) {
+    for (double& x : pl) x /= len;
+  } else {
+    pl[0] = 0.0, pl[1] = 1.0, pl[2] = 0.0;
+  }
+  double p[3], n[3];
+  for (int j = 0; j < 3; ++j) {
+    p[j] = double(center_[j]) + axis_[0][j] * pl[0] + axis_[1][j] * pl[1] + axis_[2][j] * pl[2];
+    n[j] = inv_[0][j] * pl[0] + inv_[1][j] * pl[1] + inv_[2][j] * pl[2];  // M^-T p'
+  }
+  h.p = Vec3(float(p[0]), float(p[1]), float(p[2]));
+  // p is exact to double rounding on the ellipsoid and then rounded once to float: half an ulp per
+  // coordinate, plus a margin for the double-precision terms (relative 1e-12 of the summands).
+  // Tighter than gamma7 (|c| + sum |a_i p'_i|), which matters where a needle's tip is thinner than
+  // that box.
+  const Vec3 plf{float(pl[0]), float(pl[1]), float(pl[2])};
+  h.pError = abs(h.p) * gammaBound(2) +
+             (abs(center_) + abs(axis_[0] * plf.x) + abs(axis_[1] * plf.y) + abs(axis_[2] * plf.z)) * 1e-12f;
+  const double nl = std::sqrt(dot3(n, n));
+  h.ng = (nl > 0.0 && std::isfinite(nl)) ? Vec3(float(n[0] / nl), float(n[1] / nl), float(n[2] / nl))
+                                         : safeNormalize(h.p - center_, Vec3(0.0f, 1.0f, 0.0f));
   h.ns = h.ng;
 
-  const float cosTheta = std::clamp(pl.y, -1.0f, 1.0f);
-  const float theta = std::acos(cosTheta);
-  float phi = std::atan2(pl.z, pl.x);
-  if (phi < 0.0f) phi += kTwoPi;
-  if (phi >= kTwoPi) phi = 0.0f;
-  h.uv = Vec2(phi / kTwoPi, theta / kPi);
+  // uv as the unit sphere in the local frame: theta from local +y (axis 1), phi = atan2(z', x').
+  const double theta = std::acos(std::clamp(pl[1], -1.0, 1.0));
+  double phi = std::atan2(pl[2], pl[0]);
+  if (phi < 0.0) phi += kTwoPiD;
+  float u = float(phi / kTwoPiD);
+  if (u >= 1.0f) u = 0.0f;
+  h.uv = Vec2(u, float(theta / kPiD));
   h.hasUV = true;
 
-  const float rho = std::sqrt(pl.x * pl.x + pl.z * pl.z);
-  float cosPhi = 1.0f, sinPhi = 0.0f;
-  if (rho > 0.0f) {
-    cosPhi = pl.x / rho;
-    sinPhi = pl.z / rho;
+  // dp/du = M (2 pi dS/dphi), dp/dv = M (pi dS/dtheta), S the unit-sphere parametrisation.
+  const double rho = std::sqrt(pl[0] * pl[0] + pl[2] * pl[2]);
+  double cosPhi = 1.0, sinPhi = 0.0;
+  if (rho > 0.0) {
+    cosPhi = pl[0] / rho;
+    sinPhi = pl[2] / rho;
   }
-  const Vec3 du = Vec3(-pl.z, 0.0f, pl.x) * kTwoPi;
-  const Vec3 dv = Vec3(pl.y * cosPhi, -rho, pl.y * sinPhi) * kPi;
-  h.dpdu = toWorld(du);
-  h.dpdv = toWorld(dv);
+  const double du[3] = {-pl[2] * kTwoPiD, 0.0, pl[0] * kTwoPiD};
+  const double dv[3] = {pl[1] * cosPhi * kPiD, -rho * kPiD, pl[1] * sinPhi * kPiD};
+  for (int j = 0; j < 3; ++j) {
+    h.dpdu[j] = float(axis_[0][j] * du[0] + axis_[1][j] * du[1] + axis_[2][j] * du[2]);
+    h.dpdv[j] = float(axis_[0][j] * dv[0] + axis_[1][j] * dv[1] + axis_[2][j] * dv[2]);
+  }
   return h;
 }
 

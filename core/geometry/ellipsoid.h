@@ -20,8 +20,14 @@ class Ellipsoid {
   Vec3 axis_[3];     // semi-axis vectors
   Vec3 invAxis_[3];  // axis_i / |axis_i|^2: local coordinate i of a world vector v is dot(v, invAxis_i)
 
-  Vec3 toLocal(Vec3 v) const { return {dot(v, invAxis_[0]), dot(v, invAxis_[1]), dot(v, invAxis_[2])}; }
-  Vec3 toWorld(Vec3 v) const { return axis_[0] * v.x + axis_[1] * v.y + axis_[2] * v.z; }
+  // The solve runs in double with the exact inverse of M = [axis0 axis1 axis2] (rows inv_[i]): a
+  // float M^-1 (or invAxis_, which assumes exact orthogonality) is only consistent with M to
+  // ~eps * axis ratio, which at ratio 1e3 eats the whole ray-offset margin of pError.
+  double inv_[3][3];
+  bool valid_ = false;  // M invertible and finite
+  void toLocalD(const double v[3], double out[3]) const {
+    for (int i = 0; i < 3; ++i) out[i] = inv_[i][0] * v[0] + inv_[i][1] * v[1] + inv_[i][2] * v[2];
+  }
 };
 
 }  // namespace specula

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -50,16 +51,20 @@ TriangleMesh loadObj(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "cannot open file (not found or not a regular file)");
 
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config)) {
-    const std::string err = firstLine(reader.Error());
-    fail(path, "malformed OBJ: " + (err.empty() ? std::string("parse error") : err));
+  // The stream overload without a material reader ignores `mtllib`: materials come from the scene,
+  // and a file must not make us open other paths (which could lie outside the asset root).
+  std::ifstream in(path);
+  if (!in) fail(path, "cannot open file");
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warn, err;
+  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, nullptr, /*triangulate=*/true,
+                        /*default_vcols_fallback=*/false)) {
+    const std::string first = firstLine(err);
+    fail(path, "malformed OBJ: " + (first.empty() ? std::string("parse error") : first));
   }
   // tinyobjloader only warns about (and may silently drop faces with) out-of-range indices.
-  const std::string& warn = reader.Warning();
   for (const char* bad : {"out of bounds", "invalid vertex index"}) {
     const size_t at = warn.find(bad);
     if (at != std::string::npos) {
@@ -68,7 +73,6 @@ TriangleMesh loadObj(const std::string& path) {
     }
   }
 
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
   const int nv = int(attrib.vertices.size() / 3);
   const int nn = int(attrib.normals.size() / 3);
   const int nt = int(attrib.texcoords.size() / 2);
@@ -76,7 +80,7 @@ TriangleMesh loadObj(const std::string& path) {
   // Gather triangle corners; normals / uvs are kept only if every corner has one.
   std::vector<CornerKey> corners;
   bool allNormals = true, allUVs = true;
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+  for (const tinyobj::shape_t& shape : shapes) {
     const auto& idx = shape.mesh.indices;
     size_t offset = 0;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
@@ -86,8 +90,8 @@ TriangleMesh loadObj(const std::string& path) {
         for (size_t c : {size_t(0), k, k + 1}) {
           const tinyobj::index_t& i = idx[offset + c];
           if (i.vertex_index < 0 || i.vertex_index >= nv)
-            fail(path, "face " + std::to_string(f) + " uses vertex " + std::to_string(i.vertex_index + 1) +
-                           ", out of range (" + std::to_string(nv) + " vertices)");
+            fail(path, "face " + std::to_string(f) + " has a vertex index out of range (" + std::to_string(nv) +
+                           " vertices)");
           if (i.normal_index >= nn)
             fail(path, "face " + std::to_string(f) + " uses normal " + std::to_string(i.normal_index + 1) +
                            ", out of range (" + std::to_string(nn) + " normals)");

@@ -11,15 +11,6 @@ inline double dotD(Vec3 a, Vec3 b) {
   return double(a.x) * b.x + double(a.y) * b.y + double(a.z) * b.z;
 }
 
-// Default tangent: the world axis least aligned with n, made orthogonal to n and normalised.
-Vec3 defaultUAxis(Vec3 n) {
-  const Vec3 an = abs(n);
-  Vec3 e(1.0f, 0.0f, 0.0f);
-  if (an.y < an.x && an.y <= an.z) e = Vec3(0.0f, 1.0f, 0.0f);
-  else if (an.z < an.x && an.z < an.y) e = Vec3(0.0f, 0.0f, 1.0f);
-  return safeNormalize(e - n * dot(n, e), Vec3(1.0f, 0.0f, 0.0f));
-}
-
 constexpr float kPlaneExtent = 1e17f;  // Embree rejects bounds beyond about 1.8e18
 
 }  // namespace
@@ -37,16 +28,31 @@ Plane::Plane(Vec3 point, Vec3 normal, Vec3 uAxis, Vec2 uvScale) : point_(point),
   kd_ = dotD(rawN_, point_);
   k_ = float(kd_ * invLenN_);
 
-  u_ = Vec3(0.0f);
-  const float uMax = maxComponent(abs(uAxis));
-  if (isFinite(uAxis) && uMax > 0.0f) {
-    const Vec3 ua = uAxis / uMax;  // scale-free, so huge or tiny axes work
-    const Vec3 proj = ua - n_ * dot(ua, n_);
-    // Reject an axis (nearly) parallel to the normal: the projection is mostly rounding noise.
-    if (lengthSquared(proj) > 1e-10f * lengthSquared(ua)) u_ = normalize(proj);
+  // Tangent frame in double from the double unit normal, so dp/du is exact to float rounding
+  // even when u_axis is nearly parallel to the normal.
+  const double nd[3] = {rawN_.x * invLenN_, rawN_.y * invLenN_, rawN_.z * invLenN_};
+  auto frameAxis = [&](const double a[3], double out[3]) {
+    const double k = a[0] * nd[0] + a[1] * nd[1] + a[2] * nd[2];
+    for (int i = 0; i < 3; ++i) out[i] = a[i] - k * nd[i];
+    const double l = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
+    const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (!(l > 1e-9 * la) || !std::isfinite(l)) return false;  // (nearly) parallel to n: unusable
+    for (int i = 0; i < 3; ++i) out[i] /= l;
+    return true;
+  };
+  double ud[3];
+  const double ua[3] = {uAxis.x, uAxis.y, uAxis.z};
+  if (!(isFinite(uAxis) && maxComponent(abs(uAxis)) > 0.0f && frameAxis(ua, ud))) {
+    // Default: the world axis least aligned with n (ties to the earlier axis).
+    const Vec3 an = abs(n_);
+    const int axis = (an.x <= an.y && an.x <= an.z) ? 0 : (an.y <= an.z ? 1 : 2);
+    double e[3] = {0.0, 0.0, 0.0};
+    e[axis] = 1.0;
+    frameAxis(e, ud);
   }
-  if (u_ == Vec3(0.0f)) u_ = defaultUAxis(n_);
-  v_ = safeNormalize(cross(n_, u_), Vec3(0.0f, 0.0f, 1.0f));
+  const double vd[3] = {nd[1] * ud[2] - nd[2] * ud[1], nd[2] * ud[0] - nd[0] * ud[2], nd[0] * ud[1] - nd[1] * ud[0]};
+  u_ = Vec3(float(ud[0]), float(ud[1]), float(ud[2]));
+  v_ = Vec3(float(vd[0]), float(vd[1]), float(vd[2]));
 }
 
 Bounds3 Plane::bounds() const {
@@ -87,7 +93,9 @@ SurfaceHit Plane::surface(const Ray& ray, float tHit) const {
   const double dist = (double(rawN_.x) * p[0] + double(rawN_.y) * p[1] + double(rawN_.z) * p[2] - kd_) * invLenN_;
   for (int i = 0; i < 3; ++i) p[i] -= double(rawN_[i]) * invLenN_ * dist;
   h.p = Vec3(float(p[0]), float(p[1]), float(p[2]));
-  h.pError = abs(h.p) * gammaBound(3);
+  // Half an ulp per coordinate from the single rounding (with margin), plus the double-precision
+  // residue of the snap (relative 1e-12 of the magnitudes involved).
+  h.pError = abs(h.p) * gammaBound(3) + (abs(point_) + abs(ray.o)) * 1e-12f;
   h.ng = n_;
   h.ns = n_;
   const double rel[3] = {p[0] - point_.x, p[1] - point_.y, p[2] - point_.z};

@@ -26,7 +26,6 @@ struct PlyProperty {
   bool isList = false;
   PlyType countType = PlyType::UInt8;
 };
-
 struct PlyElement {
   std::string name;
   uint64_t count = 0;
@@ -36,38 +35,28 @@ struct PlyElement {
 enum class PlyFormat { Ascii, BinaryLittle, BinaryBig };
 
 size_t typeSize(PlyType t) {
-  switch (t) {
-    case PlyType::Int8: case PlyType::UInt8: return 1;
-    case PlyType::Int16: case PlyType::UInt16: return 2;
-    case PlyType::Int32: case PlyType::UInt32: case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
-  }
-  return 1;
+  static const size_t kSizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
+  return kSizes[int(t)];
 }
 
 bool isIntegerType(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
 
 bool parseType(const std::string& s, PlyType& t) {
-  static const struct { const char* name; PlyType type; } kTypes[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},     {"uchar", PlyType::UInt8},
-      {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},   {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16}, {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},   {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
-      {"float64", PlyType::Float64}};
-  for (const auto& e : kTypes)
-    if (s == e.name) {
-      t = e.type;
+  static const char* const kNames[][2] = {{"char", "int8"}, {"uchar", "uint8"},   {"short", "int16"},
+                                          {"ushort", "uint16"}, {"int", "int32"},  {"uint", "uint32"},
+                                          {"float", "float32"}, {"double", "float64"}};  // PlyType order
+  for (int i = 0; i < 8; ++i) {
+    if (s == kNames[i][0] || s == kNames[i][1]) {
+      t = PlyType(i);
       return true;
     }
+  }
   return false;
 }
 
 bool hostIsLittleEndian() {
   const uint16_t one = 1;
-  unsigned char b;
-  std::memcpy(&b, &one, 1);
-  return b == 1;
+  return *reinterpret_cast<const unsigned char*>(&one) == 1;
 }
 
 // Sequential reader over the body of the file, in either encoding. Every read is bounds-checked.
@@ -79,10 +68,7 @@ class PlyBody {
 
   size_t remaining() const { return data_.size() - pos_; }
   bool ascii() const { return format_ == PlyFormat::Ascii; }
-  void setContext(const std::string& element, uint64_t row) {
-    element_ = element;
-    row_ = row;
-  }
+  void setContext(const std::string& element, uint64_t row) { element_ = element, row_ = row; }
 
   double read(PlyType t) { return ascii() ? readAscii(t) : readBinary(t); }
 
@@ -162,6 +148,7 @@ TriangleMesh loadPly(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open file");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw std::runtime_error(path + ": read error");
+  if (data.empty()) throw std::runtime_error(path + ": empty file");
 
   // ---- Header ----
   std::vector<PlyElement> elements;
@@ -169,11 +156,9 @@ TriangleMesh loadPly(const std::string& path) {
   PlyFormat format = PlyFormat::Ascii;
   size_t pos = 0, lineNo = 0;
   while (pos < data.size()) {
-    size_t nl = data.find('\n', pos);
-    const bool lastLine = nl == std::string::npos;
-    if (lastLine) nl = data.size();
+    const size_t nl = std::min(data.find('\n', pos), data.size());
     std::string line = data.substr(pos, nl - pos);
-    pos = lastLine ? data.size() : nl + 1;
+    pos = std::min(nl + 1, data.size());
     ++lineNo;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream ls(line);
@@ -236,22 +221,18 @@ TriangleMesh loadPly(const std::string& path) {
   if (!faceEl) throw std::runtime_error(path + ": PLY has no 'face' element (point clouds are not meshes)");
   if (vertexEl->count > 0xffffffffull) throw std::runtime_error(path + ": too many vertices");
 
-  auto findProp = [](const PlyElement& e, std::initializer_list<const char*> names) -> int {
-    for (const char* n : names)
+  auto findProp = [](const PlyElement& e, const std::vector<std::string>& names) -> int {
+    for (const std::string& n : names)
       for (size_t i = 0; i < e.props.size(); ++i)
         if (e.props[i].name == n) return int(i);
     return -1;
   };
   enum Slot { X, Y, Z, NX, NY, NZ, U, V, kSlots };
+  static const std::vector<std::string> kSlotNames[kSlots] = {
+      {"x"}, {"y"}, {"z"}, {"nx"}, {"ny"}, {"nz"}, {"u", "s", "texture_u", "texture_s"},
+      {"v", "t", "texture_v", "texture_t"}};
   int slot[kSlots];
-  slot[X] = findProp(*vertexEl, {"x"});
-  slot[Y] = findProp(*vertexEl, {"y"});
-  slot[Z] = findProp(*vertexEl, {"z"});
-  slot[NX] = findProp(*vertexEl, {"nx"});
-  slot[NY] = findProp(*vertexEl, {"ny"});
-  slot[NZ] = findProp(*vertexEl, {"nz"});
-  slot[U] = findProp(*vertexEl, {"u", "s", "texture_u", "texture_s"});
-  slot[V] = findProp(*vertexEl, {"v", "t", "texture_v", "texture_t"});
+  for (int s = 0; s < kSlots; ++s) slot[s] = findProp(*vertexEl, kSlotNames[s]);
   if (slot[X] < 0 || slot[Y] < 0 || slot[Z] < 0)
     throw std::runtime_error(path + ": PLY vertex element lacks x, y or z");
   for (int s = 0; s < kSlots; ++s)
@@ -278,11 +259,7 @@ TriangleMesh loadPly(const std::string& path) {
       body.fail("file too short for " + std::to_string(e.count) + " rows (truncated?)");
     }
     const bool isVertex = &e == vertexEl, isFace = &e == faceEl;
-    if (isVertex) {
-      mesh.positions.reserve(size_t(e.count));
-      if (hasNormals) mesh.normals.reserve(size_t(e.count));
-      if (hasUVs) mesh.uvs.reserve(size_t(e.count));
-    }
+    if (isVertex) mesh.positions.reserve(size_t(e.count));
     row.assign(e.props.size(), 0.0);
     for (uint64_t r = 0; r < e.count; ++r) {
       body.setContext(e.name, r);

@@ -1,6 +1,7 @@
 #include "core/render/sampler.h"
 
 #include "core/math/rng.h"
+#include "core/render/sobol.h"
 #include "core/render/stratify.h"
 
 namespace specula {
@@ -16,6 +17,7 @@ Vec2 PixelSampler::get2D(uint64_t key, uint32_t j, uint32_t count) const {
     const uint64_t base = hashKey(seed_, pixel_, uint64_t(sample_) * count + j, key);
     return {toUnitFloat(base), toUnitFloat(mix64(base))};
   }
+  if (type_ == SamplerType::Sobol) return sobolSample(sample_ * count + j, pattern(key));
   // Stratified: one jittered pattern per (pixel, key) spread over all spp x count samples of
   // the pixel.
   const uint64_t total = uint64_t(spp_) * count;

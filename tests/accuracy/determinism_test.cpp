@@ -43,7 +43,7 @@ std::vector<float> render(const SceneDesc& desc, int threads, int tileSize) {
 }
 
 TEST(DeterminismTest, SameImageOnAnyThreadCountAndTileSize) {
-  for (SamplerType type : {SamplerType::Random, SamplerType::Stratified}) {
+  for (SamplerType type : {SamplerType::Random, SamplerType::Stratified, SamplerType::Sobol}) {
     SceneDesc s = noisyScene();
     s.render.sampler = type;
     const auto one = render(s, 1, 16);

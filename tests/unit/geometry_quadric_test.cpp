@@ -293,6 +293,17 @@ struct EllipsoidCase {
   Vec3 c;
   Vec3 a[3];
   LD len2[3];
+  LD inv[3][3];  // exact M^-1 (rows), M = [a0 a1 a2]
+  void finish() {
+    V col[3] = {V(a[0]), V(a[1]), V(a[2])};
+    auto cr = [](V x, V y) { return V(x.y * y.z - x.z * y.y, x.z * y.x - x.x * y.z, x.x * y.y - x.y * y.x); };
+    const V r[3] = {cr(col[1], col[2]), cr(col[2], col[0]), cr(col[0], col[1])};
+    const LD det = dotL(col[0], r[0]);
+    for (int i = 0; i < 3; ++i) {
+      len2[i] = dotL(col[i], col[i]);
+      inv[i][0] = r[i].x / det, inv[i][1] = r[i].y / det, inv[i][2] = r[i].z / det;
+    }
+  }
 };
 float shortMantissa(LD s) {
   int e;
@@ -323,31 +334,61 @@ EllipsoidCase randomEllipsoid(Rng& rng, LD maxRatio, LD maxCenterOverSize) {
   for (int i = 0; i < 3; ++i) {
     const float s = shortMantissa(lens[i] / n2);
     ec.a[i] = Vec3(float(col[i][0]) * s, float(col[i][1]) * s, float(col[i][2]) * s);
-    ec.len2[i] = dotL(V(ec.a[i]), V(ec.a[i]));
   }
+  ec.finish();
   ec.c = toF(rng.dir() * (size * rng.logUni(1e-3, maxCenterOverSize)));
   return ec;
 }
 V toLocalRef(const EllipsoidCase& e, V v) {
-  return {dotL(v, V(e.a[0])) / e.len2[0], dotL(v, V(e.a[1])) / e.len2[1], dotL(v, V(e.a[2])) / e.len2[2]};
+  const V r0(e.inv[0][0], e.inv[0][1], e.inv[0][2]), r1(e.inv[1][0], e.inv[1][1], e.inv[1][2]),
+      r2(e.inv[2][0], e.inv[2][1], e.inv[2][2]);
+  return {dotL(v, r0), dotL(v, r1), dotL(v, r2)};
+}
+V gradientRef(const EllipsoidCase& e, V l) {  // M^-T p' (half the gradient of |M^-1 x|^2)
+  return V(e.inv[0][0], e.inv[0][1], e.inv[0][2]) * l.x + V(e.inv[1][0], e.inv[1][1], e.inv[1][2]) * l.y +
+         V(e.inv[2][0], e.inv[2][1], e.inv[2][2]) * l.z;
 }
 V toWorldRef(const EllipsoidCase& e, V l) { return V(e.a[0]) * l.x + V(e.a[1]) * l.y + V(e.a[2]) * l.z; }
-V normalRef(const EllipsoidCase& e, V l) {  // M^-T p'
-  return normL(V(e.a[0]) * (l.x / e.len2[0]) + V(e.a[1]) * (l.y / e.len2[1]) + V(e.a[2]) * (l.z / e.len2[2]));
+V normalRef(const EllipsoidCase& e, V l) { return normL(gradientRef(e, l)); }
+UnitSolve ellipsoidRefL(const EllipsoidCase& e, V o, V d, LD tmin) {
+  return solveUnit(toLocalRef(e, o - V(e.c)), toLocalRef(e, d), tmin);
 }
-UnitSolve ellipsoidRef(const EllipsoidCase& e, Vec3 o, Vec3 d, LD tmin) {
-  return solveUnit(toLocalRef(e, V(o) - V(e.c)), toLocalRef(e, V(d)), tmin);
+UnitSolve ellipsoidRef(const EllipsoidCase& e, Vec3 o, Vec3 d, LD tmin) { return ellipsoidRefL(e, V(o), V(d), tmin); }
+
+// Conditioning of t: the largest change of the exact root nearest to tRef when the origin moves by
+// delta along any axis or the direction turns by eps. A float solve is backward stable when its
+// error is a small multiple of this (the float origin itself is only known to ~eps |o|).
+LD tSensitivity(const EllipsoidCase& e, V o, V d, LD tRef, LD delta) {
+  const LD epsF = std::numeric_limits<float>::epsilon() / 2;
+  LD worst = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      V step;
+      if (axis == 0) step = V(1, 0, 0);
+      if (axis == 1) step = V(0, 1, 0);
+      if (axis == 2) step = V(0, 0, 1);
+      for (int which = 0; which < 2; ++which) {
+        const V o2 = which == 0 ? o + step * (sgn * delta) : o;
+        const V d2 = which == 1 ? d + step * (sgn * epsF * lenL(d)) : d;
+        const UnitSolve r = ellipsoidRefL(e, o2, d2, -std::numeric_limits<LD>::infinity());
+        LD change = std::numeric_limits<LD>::infinity();  // tangent-broken: no root at all
+        if (r.hit) change = std::min(std::fabs(r.t - tRef), std::fabs(r.tFar - tRef));
+        worst = std::max(worst, change);
+      }
+    }
+  }
+  return worst;
 }
+LD maxAxisLength(const EllipsoidCase& e) { return std::sqrt(std::max({e.len2[0], e.len2[1], e.len2[2]})); }
 // First-order distance of a world point to the surface: (|x'|^2 - 1) / |grad|.
 LD surfaceDistanceRef(const EllipsoidCase& e, V p) {
   const V l = toLocalRef(e, p - V(e.c));
-  const V g = V(e.a[0]) * (l.x / e.len2[0]) + V(e.a[1]) * (l.y / e.len2[1]) + V(e.a[2]) * (l.z / e.len2[2]);
-  return std::fabs(dotL(l, l) - 1) / (2 * lenL(g));
+  return std::fabs(dotL(l, l) - 1) / (2 * lenL(gradientRef(e, l)));
 }
 
 struct EllipsoidStats {
   int hits = 0, misses = 0, disagreements = 0;
-  LD maxSil = 0, maxRelT = 0, maxN = 0, maxNOverTol = 0, maxUV = 0, maxD = 0, maxBound = 0;
+  LD maxSil = 0, maxRelT = 0, maxN = 0, maxNOverTol = 0, maxUV = 0, maxD = 0, maxBound = 0, maxBackward = 0;
 };
 
 void runEllipsoidRays(unsigned seed, LD maxRatio, int n, bool strict, EllipsoidStats& st) {
@@ -380,6 +421,13 @@ void runEllipsoidRays(unsigned seed, LD maxRatio, int n, bool strict, EllipsoidS
     st.maxBound = std::max(st.maxBound, dist / bound);
     EXPECT_LE(dist, bound) << "pError does not cover the hit, case " << i;
     EXPECT_NEAR(length(h.ng), 1.0f, 1e-6f);
+    // Backward error of t in units of eps (|o - c| + t |d| + largest semi-axis) of origin motion.
+    const LD epsF = std::numeric_limits<float>::epsilon() / 2;
+    const LD unit = epsF * (lenL(V(of) - c) + ref.t * lenL(V(df)) + maxAxisLength(ec));
+    const LD sens = tSensitivity(ec, V(of), V(df), ref.t, unit);
+    const LD backward = std::fabs(t - ref.t) / (sens + 1e-7L * ref.t);
+    st.maxBackward = std::max(st.maxBackward, backward);
+    EXPECT_LT(backward, 4) << "t error beyond the conditioning, case " << i << " t=" << t << " ref=" << double(ref.t);
     if (ref.halfChord <= 0.1) continue;
     const LD relT = std::fabs(t - ref.t) / ref.t;
     st.maxRelT = std::max(st.maxRelT, relT);
@@ -390,32 +438,32 @@ void runEllipsoidRays(unsigned seed, LD maxRatio, int n, bool strict, EllipsoidS
     // The normal is as well conditioned as the position allows: |dn/dx| <= |A| / |A x| with
     // A = M^-T M^-1. Strict 1e-5 where that sensitivity times the position error is negligible.
     const LD minLen2 = std::min({ec.len2[0], ec.len2[1], ec.len2[2]});
-    const V g = V(ec.a[0]) * (lRef.x / ec.len2[0]) + V(ec.a[1]) * (lRef.y / ec.len2[1]) +
-                V(ec.a[2]) * (lRef.z / ec.len2[2]);
-    const LD sens = (1 / minLen2) / lenL(g);
+    const V g = gradientRef(ec, lRef);
+    const LD sensN = (1 / minLen2) / lenL(g);
     const LD posErr = std::fabs(t - ref.t) * lenL(V(df)) + lenL(V(h.pError));
-    const LD tolN = 1e-5L + 4 * sens * posErr;
+    const LD tolN = 1e-5L + 4 * sensN * posErr;
     const LD errN = diffL(h.ng, nRef);
     st.maxNOverTol = std::max(st.maxNOverTol, errN / tolN);
-    if (strict) st.maxN = std::max(st.maxN, errN);
+    st.maxN = std::max(st.maxN, errN);
     EXPECT_LT(errN, strict ? 1e-5L : tolN) << "case " << i;
     // uv and tangents in the ellipsoid's frame.
     LD uRef, vRef;
     unitSphereUV(lRef, uRef, vRef);
     const LD sinTh = std::sin(kPiL * vRef);
-    const LD localErr = strict ? 0 : 2 * lenL(toLocalRef(ec, V(h.p) - pRef));  // conditioning allowance
+    const LD localErr = 2 * lenL(toLocalRef(ec, V(h.p) - pRef));  // conditioning allowance
     const LD tolUV = 1e-5L + localErr / std::max<LD>(sinTh, 1e-3);
     EXPECT_LT(std::fabs(h.uv.y - vRef), tolUV) << "case " << i;
     if (sinTh > 0.1) {
       EXPECT_LT(circularDiff(h.uv.x, uRef), tolUV) << "case " << i;
-      if (strict) st.maxUV = std::max({st.maxUV, circularDiff(h.uv.x, uRef), std::fabs(h.uv.y - vRef)});
+      st.maxUV = std::max({st.maxUV, circularDiff(h.uv.x, uRef), std::fabs(h.uv.y - vRef)});
       const LD e = 1e-7L;
       const V fdU = toWorldRef(ec, (unitSpherePoint(uRef + e, vRef) - unitSpherePoint(uRef - e, vRef)) * (1 / (2 * e)));
       const V fdV = toWorldRef(ec, (unitSpherePoint(uRef, vRef + e) - unitSpherePoint(uRef, vRef - e)) * (1 / (2 * e)));
       const LD scale = std::sqrt(ec.len2[0] + ec.len2[1] + ec.len2[2]);
       const LD errD = std::max(diffL(h.dpdu, fdU) / (2 * kPiL), diffL(h.dpdv, fdV) / kPiL) / scale;
-      if (strict) st.maxD = std::max(st.maxD, errD);
-      EXPECT_LT(errD, strict ? 1e-5L : 1e-5L + localErr * 4) << "case " << i;
+      st.maxD = std::max(st.maxD, errD);
+      // The implementation evaluates at its own (u, v), off by ~localErr / sin(theta).
+      EXPECT_LT(errD, 1e-5L + 8 * localErr / sinTh) << "case " << i;
     }
   }
 }
@@ -426,17 +474,21 @@ TEST(EllipsoidTest, RandomRaysMatchLongDoubleReference) {
   EXPECT_GT(st.hits, 5000);
   EXPECT_GT(st.misses, 2000);
   std::printf("[ellipsoid ratio<=10] hits %d misses %d disagreements %d (max |sil| %.2Le); max rel t %.3Le, "
-              "normal %.3Le, uv %.3Le, tangents %.3Le, surface distance / pError bound %.3Lf\n",
-              st.hits, st.misses, st.disagreements, st.maxSil, st.maxRelT, st.maxN, st.maxUV, st.maxD, st.maxBound);
+              "t backward error %.2Lf, normal %.3Le (/ conditioned tol %.3Lf), uv %.3Le, tangents %.3Le, "
+              "surface distance / pError bound %.3Lf\n",
+              st.hits, st.misses, st.disagreements, st.maxSil, st.maxRelT, st.maxBackward, st.maxN, st.maxNOverTol,
+              st.maxUV, st.maxD, st.maxBound);
 }
 
 TEST(EllipsoidTest, NeedlesAndPancakesUpToRatio1e3) {
   EllipsoidStats st;
   runEllipsoidRays(4242, 1e3, 20000, false, st);
   EXPECT_GT(st.hits, 5000);
-  std::printf("[ellipsoid ratio<=1e3] hits %d misses %d disagreements %d (max |sil| %.2Le); max rel t %.3Le, "
-              "normal err / conditioned tol %.3Lf, surface distance / pError bound %.3Lf\n",
-              st.hits, st.misses, st.disagreements, st.maxSil, st.maxRelT, st.maxNOverTol, st.maxBound);
+  std::printf("[ellipsoid ratio<=1e3] hits %d misses %d disagreements %d (max |sil| %.2Le); max rel t %.3Le "
+              "(local half chord > 0.1), t backward error %.2Lf, normal err / conditioned tol %.3Lf, uv %.3Le, "
+              "surface distance / pError bound %.3Lf\n",
+              st.hits, st.misses, st.disagreements, st.maxSil, st.maxRelT, st.maxBackward, st.maxNOverTol, st.maxUV,
+              st.maxBound);
 }
 
 TEST(EllipsoidTest, AxisAlignedKnownValues) {
@@ -485,15 +537,22 @@ TEST(EllipsoidTest, BoundsContainRandomSurfacePoints) {
 TEST(EllipsoidTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
   Rng rng(31337);
   int inward = 0;
-  LD maxRel = 0;
+  LD maxRel = 0, maxBackward = 0;
   for (int i = 0; i < 6000; ++i) {
     EllipsoidCase ec = randomEllipsoid(rng, 1e3, 1e3);
     const bool rounded = i % 2 == 1;
     if (rounded) {  // re-rotate by a float rotation: axes orthogonal only to rounding
       const Mat3 rot = Mat3::rotationXYZDegrees(Vec3(float(rng.uni(0, 360)), float(rng.uni(0, 360)), float(rng.uni(0, 360))));
       for (auto& a : ec.a) a = rot * a;
-      for (int k = 0; k < 3; ++k) ec.len2[k] = dotL(V(ec.a[k]), V(ec.a[k]));
+      ec.finish();
     }
+    // Known limit: offsetting along the normal only works where float resolves the surface, i.e.
+    // the smallest radius of curvature a_min^2 / a_max (a pancake's rim, a needle's tip) exceeds
+    // a few times the error box ~gamma2 |p|. Keep the centre close enough for that (at ratio 1e3
+    // this allows |c| up to about a_max; at ratio 10, |c| up to ~2e4 a_max).
+    const LD aMax = maxAxisLength(ec), aMin = std::sqrt(std::min({ec.len2[0], ec.len2[1], ec.len2[2]}));
+    const LD maxC = std::max<LD>(aMin * aMin / aMax / (4 * gammaBound(2)) - aMax, 0);
+    if (lenL(V(ec.c)) > maxC) ec.c = toF(V(ec.c) * (maxC / lenL(V(ec.c))));
     const Ellipsoid ell(ec.c, ec.a[0], ec.a[1], ec.a[2]);
     const V c(ec.c);
     const Vec3 of = toF(c + toWorldRef(ec, rng.dir() * rng.uni(1.5, 6)));
@@ -506,29 +565,41 @@ TEST(EllipsoidTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
       const Vec3 win = directionWithCosine(rng, h.ng, -cmax, -cmin);
       const Vec3 oin = offsetRayOrigin(h.p, h.pError, h.ng, win);
       const UnitSolve refIn = ellipsoidRef(ec, oin, win, 0);
-      if (!rounded) {
-        EXPECT_TRUE(refIn.inside) << "offset origin not inside, case " << i;
-      }
+      EXPECT_TRUE(refIn.inside) << "offset origin not inside, case " << i;
       float tin = -1;
-      ASSERT_TRUE(ell.intersect({oin, win}, 0, kInf, tin)) << "inward ray missed, case " << i;
+      ASSERT_TRUE(ell.intersect({oin, win}, 0, kInf, tin))
+          << "inward ray missed, case " << i << " rounded=" << rounded << " k=" << k
+          << " cos=" << dot(normalize(win), h.ng) << " inside=" << refIn.inside << " refT=" << double(refIn.t)
+          << " lens " << std::sqrt(double(ec.len2[0])) << " " << std::sqrt(double(ec.len2[1])) << " "
+          << std::sqrt(double(ec.len2[2])) << " |c|=" << length(ec.c) << " p=" << h.p.x << "," << h.p.y << ","
+          << h.p.z << " pErr=" << h.pError.x << "," << h.pError.y << "," << h.pError.z
+          << " uv=" << h.uv.x << "," << h.uv.y;
       ASSERT_TRUE(refIn.hit);
       const LD rel = std::fabs(tin - refIn.tFar) / refIn.tFar;
+      const LD epsF = std::numeric_limits<float>::epsilon() / 2;
+      const LD unit = epsF * (lenL(V(oin) - V(ec.c)) + refIn.tFar * lenL(V(win)) + maxAxisLength(ec));
+      const LD backward = std::fabs(tin - refIn.tFar) / (tSensitivity(ec, V(oin), V(win), refIn.tFar, unit) +
+                                                        1e-7L * refIn.tFar);
       maxRel = std::max(maxRel, rel);
-      EXPECT_LT(rel, 1e-3L) << "inward ray did not find the far side, case " << i << " t=" << tin
-                            << " ref=" << double(refIn.tFar);
+      maxBackward = std::max(maxBackward, backward);
+      EXPECT_LT(backward, 4) << "inward ray did not find the far side, case " << i << " t=" << tin
+                              << " ref=" << double(refIn.tFar);
+      EXPECT_GT(tin, 0.5 * refIn.tFar) << "self-hit, case " << i;
       ++inward;
       const Vec3 wout = directionWithCosine(rng, h.ng, cmin, cmax);
       const Vec3 oout = offsetRayOrigin(h.p, h.pError, h.ng, wout);
-      if (!rounded) {
-        EXPECT_FALSE(ellipsoidRef(ec, oout, wout, 0).inside) << "case " << i;
-      }
+      EXPECT_FALSE(ellipsoidRef(ec, oout, wout, 0).inside) << "case " << i;
       float tout = -1;
-      EXPECT_FALSE(ell.intersect({oout, wout}, 0, kInf, tout)) << "self-hit leaving outward, case " << i
-                                                               << " t=" << tout;
+      EXPECT_FALSE(ell.intersect({oout, wout}, 0, kInf, tout))
+          << "self-hit leaving outward, case " << i << " t=" << tout << " rounded=" << rounded << " k=" << k
+          << " cos=" << dot(normalize(wout), h.ng) << " lens " << std::sqrt(double(ec.len2[0])) << " "
+          << std::sqrt(double(ec.len2[1])) << " " << std::sqrt(double(ec.len2[2])) << " |c|=" << length(ec.c)
+          << " uv=" << h.uv.x << "," << h.uv.y << " refOutside=" << !ellipsoidRef(ec, oout, wout, 0).inside;
     }
   }
   EXPECT_GT(inward, 10000);
-  std::printf("[ellipsoid] leaving rays: %d inward, max rel t (far side) %.3Le\n", inward, maxRel);
+  std::printf("[ellipsoid] leaving rays: %d inward, far side max rel t %.3Le, backward error %.2Lf\n", inward, maxRel,
+              maxBackward);
 }
 
 }  // namespace

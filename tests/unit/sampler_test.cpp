@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/render/sobol.h"
 #include "core/render/stratify.h"
 #include "core/render/sampler.h"
 
@@ -33,6 +34,16 @@ TEST(SamplerTest, JitteredPointsFillDistinctCells) {
       cells.insert(uint32_t(p.x * m) + m * uint32_t(p.y * rows));
     }
     EXPECT_EQ(cells.size(), n) << "one point per cell, n=" << n;
+  }
+}
+
+TEST(SamplerTest, SobolFirstDimensionsAreTheKnownSequence) {
+  // Unscrambled: dimension 0 is van der Corput, dimension 1 the classic second Sobol' dimension.
+  const double d0[] = {0, 0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875};
+  const double d1[] = {0, 0.5, 0.75, 0.25, 0.625, 0.125, 0.375, 0.875};  // m = 1, 3, 5, ...
+  for (uint32_t i = 0; i < 8; ++i) {
+    EXPECT_DOUBLE_EQ(sobolDim0(i) / 4294967296.0, d0[i]);
+    EXPECT_DOUBLE_EQ(sobolDim1(i) / 4294967296.0, d1[i]);
   }
 }
 
@@ -70,6 +81,31 @@ TEST(SamplerTest, ConvergenceRatesOnKnownIntegrals) {
   const double e16 = rmsError(SamplerType::Stratified, 16, disk, M_PI / 4), e256 = rmsError(SamplerType::Stratified, 256, disk, M_PI / 4);
   EXPECT_GT(std::log2(e16 / e256) / 4.0, 0.65);
   EXPECT_LT(s256, r256 / 5);
+  // Scrambled Sobol': at least as good as stratified on both.
+  const double q16 = rmsError(SamplerType::Sobol, 16, smooth, 0.25), q256 = rmsError(SamplerType::Sobol, 256, smooth, 0.25);
+  EXPECT_GT(std::log2(q16 / q256) / 4.0, 0.85);
+  const double k16 = rmsError(SamplerType::Sobol, 16, disk, M_PI / 4), k256 = rmsError(SamplerType::Sobol, 256, disk, M_PI / 4);
+  EXPECT_GT(std::log2(k16 / k256) / 4.0, 0.65);
+  RecordProperty("slopes", std::to_string(std::log2(r16 / r256) / 4) + " " + std::to_string(std::log2(s16 / s256) / 4) +
+                               " " + std::to_string(std::log2(q16 / q256) / 4));
+}
+
+TEST(SamplerTest, SobolPrefixesArePowerOfTwoNets) {
+  // Every 2^k prefix of a scrambled pattern is a (0, k, 2)-net: one point in each elementary
+  // interval of area 2^-k (checked for all shapes 2^a x 2^b with a + b = k).
+  for (uint32_t seed : {1u, 77u, 123456u}) {
+    for (uint32_t k : {2u, 4u, 6u}) {
+      const uint32_t n = 1u << k;
+      for (uint32_t a = 0; a <= k; ++a) {
+        std::set<uint32_t> cells;
+        for (uint32_t i = 0; i < n; ++i) {
+          const Vec2 p = sobolSample(i, seed);
+          cells.insert(uint32_t(p.x * (1u << a)) * (1u << (k - a)) + uint32_t(p.y * (1u << (k - a))));
+        }
+        EXPECT_EQ(cells.size(), n) << "seed " << seed << " k " << k << " a " << a;
+      }
+    }
+  }
 }
 
 }  // namespace

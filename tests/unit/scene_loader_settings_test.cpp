@@ -1,6 +1,9 @@
 // Top level, "image", "render" and "camera": every default of shared/scene-format.md, and every rule.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "api/scene_loader.h"
 
 using namespace specula;
@@ -227,19 +230,33 @@ TEST(SceneLoaderSettings, CameraRules) {
 }
 
 TEST(SceneLoaderSettings, NonFiniteNumbersAreRejected) {
-  // nlohmann parses 1e999 as infinity.
+  // In text, nlohmann stops at a number beyond double range; the issue names where it was.
   const std::string text = R"({"image": {"width": 4, "height": 2, "exposure": 1e999},
-    "camera": {"position": [0, 0, 5], "look_at": [0, 0, -1e999]}, "objects": []})";
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "objects": []})";
   try {
     parseSceneText(text, {});
     FAIL() << "expected a SceneError";
   } catch (const SceneError& e) {
-    ASSERT_EQ(e.issues().size(), 2u) << e.what();
+    ASSERT_EQ(e.issues().size(), 1u) << e.what();
     EXPECT_EQ(e.issues()[0].pointer, "/image/exposure");
-    EXPECT_EQ(e.issues()[0].message, "must be a finite number, got inf");
-    EXPECT_EQ(e.issues()[1].pointer, "/camera/look_at/2");
-    EXPECT_EQ(e.issues()[1].message, "must be a finite number, got -inf");
+    EXPECT_NE(e.issues()[0].message.find("must be a finite number"), std::string::npos) << e.what();
+    EXPECT_NE(e.issues()[0].message.find("1e999"), std::string::npos) << e.what();
   }
+  const std::string inArray = R"({"image": {"width": 4, "height": 2},
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, -1e999]}, "objects": []})";
+  try {
+    parseSceneText(inArray, {});
+    FAIL() << "expected a SceneError";
+  } catch (const SceneError& e) {
+    ASSERT_EQ(e.issues().size(), 1u) << e.what();
+    EXPECT_EQ(e.issues()[0].pointer, "/camera/look_at/2");
+  }
+  // A document built in memory can hold infinities and NaN.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(onlyIssue(with(minimalScene(), "/image/exposure"_json_pointer, inf), "/image/exposure",
+                        "must be a finite number, got inf"));
+  EXPECT_TRUE(onlyIssue(with(minimalScene(), "/camera/look_at/2"_json_pointer, -inf), "/camera/look_at/2",
+                        "must be a finite number, got -inf"));
   EXPECT_TRUE(onlyIssue(with(minimalScene(), "/render/min_weight"_json_pointer, std::nan("")), "/render/min_weight",
                         "must be a finite number, got nan"));
 }

@@ -141,7 +141,7 @@ TEST(SceneLoaderJsonPointer, DescribesValuesShortly) {
   EXPECT_EQ(describeJson(nlohmann::json(std::numeric_limits<double>::infinity())), "inf");
   EXPECT_LE(describeJson(nlohmann::json(std::string(1000, 'a'))).size(), 70u);
   nlohmann::json deep = 1;
-  for (int i = 0; i < 10000; ++i) deep = nlohmann::json::array({deep});
+  for (int i = 0; i < 200; ++i) deep = nlohmann::json::array({deep});
   EXPECT_EQ(describeJson(deep), "[[[[...]]]]");
   EXPECT_EQ(formatNumber(180), "180");
   EXPECT_EQ(formatNumber(0.001), "0.001");

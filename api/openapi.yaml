@@ -1,0 +1,437 @@
+openapi: 3.0.3
+info:
+  title: Specula render server
+  version: "1"
+  description: |
+    An Embree-accelerated Whitted ray tracer behind HTTP. A client posts a scene document
+    (docs/scene-format.md) as a job, follows its progress (polling or server-sent events) and
+    fetches the image; or posts it to /v1/render and waits for the image in the response.
+
+    Jobs run on a fixed pool of workers behind a bounded queue: when the queue is full the server
+    answers 429 with Retry-After. Finished jobs are kept for --keep-finished seconds (and, with
+    --data-dir, survive a restart; a job that was queued or running when the server died comes
+    back as failed with reason "interrupted").
+
+    Errors are RFC 9457 problem documents (application/problem+json) whose `type` is one of the
+    URIs listed under components.schemas.Problem. When the server runs with an API token, every
+    /v1 route except this document needs `Authorization: Bearer <token>`; /healthz, /readyz and
+    /metrics never do.
+servers:
+  - url: http://localhost:8080
+security:
+  - bearer: []
+tags:
+  - name: jobs
+  - name: render
+  - name: operations
+paths:
+  /v1/jobs:
+    post:
+      tags: [jobs]
+      summary: Submit a scene as a render job
+      description: |
+        Validates the scene (all errors are reported at once, each with its JSON Pointer) and queues
+        it. With an Idempotency-Key, a repeat of the same request returns the first job (200) instead
+        of rendering again; the same key with a different body is 422.
+      parameters:
+        - name: Idempotency-Key
+          in: header
+          required: false
+          schema: {type: string, minLength: 1, maxLength: 255}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/Scene"}
+      responses:
+        "202":
+          description: Accepted and queued.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobStatus"}
+        "200":
+          description: A replay of an earlier request with the same Idempotency-Key.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+            Idempotent-Replayed: {schema: {type: string, enum: ["true"]}}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobStatus"}
+        "400": {$ref: "#/components/responses/BadScene"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/QueueFull"}
+        "503": {$ref: "#/components/responses/ShuttingDown"}
+    get:
+      tags: [jobs]
+      summary: List the jobs the server holds, oldest first
+      parameters:
+        - name: state
+          in: query
+          required: false
+          schema: {$ref: "#/components/schemas/JobState"}
+      responses:
+        "200":
+          description: The jobs.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [jobs]
+                properties:
+                  jobs:
+                    type: array
+                    items: {$ref: "#/components/schemas/JobStatus"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+  /v1/jobs/{id}:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [jobs]
+      summary: The status of a job
+      responses:
+        "200":
+          description: The status.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobStatus"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    delete:
+      tags: [jobs]
+      summary: Forget a job (canceling it first if it has not finished) and delete its image
+      responses:
+        "204": {description: Gone.}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /v1/jobs/{id}/cancel:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    post:
+      tags: [jobs]
+      summary: Cancel a queued or running job
+      description: A queued job is canceled at once; a running one stops within one tile of work.
+      responses:
+        "202":
+          description: Cancellation requested; the status says canceled once the job has stopped.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobStatus"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+  /v1/jobs/{id}/image:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+      - name: partial
+        in: query
+        required: false
+        description: With 1, a running job answers with the image rendered so far (a preview).
+        schema: {type: string, enum: ["0", "1", "true", "false"]}
+    get:
+      tags: [jobs]
+      summary: The rendered image
+      description: |
+        PNG (8-bit sRGB after exposure and tone mapping) or EXR (linear half float), as the scene's
+        image.format says. A preview may be asked for in either format with Accept.
+      responses:
+        "200":
+          description: The image.
+          headers:
+            X-Specula-Partial: {description: "true for a preview", schema: {type: string}}
+            X-Specula-Progress: {description: "fraction done, for a preview", schema: {type: number}}
+          content:
+            image/png: {schema: {type: string, format: binary}}
+            image/x-exr: {schema: {type: string, format: binary}}
+        "400": {$ref: "#/components/responses/Problem"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "406": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Conflict"}
+  /v1/jobs/{id}/events:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [jobs]
+      summary: Server-sent events of the job's status
+      description: |
+        `event: status` with a JobStatus document whenever it changes (progress, queue position,
+        state), `: keep-alive` comments when idle, and a last `event: done` with the final status,
+        after which the server closes the stream.
+      responses:
+        "200":
+          description: The event stream.
+          content:
+            text/event-stream:
+              schema: {type: string}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /v1/render:
+    post:
+      tags: [render]
+      summary: Render a scene and answer with the image
+      description: |
+        The job goes through the same queue and limits as POST /v1/jobs and is listed there; the
+        response waits for it. Accept chooses the format (image/png or image/x-exr; default the
+        scene's image.format). If the client disconnects, the job is canceled.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/Scene"}
+      responses:
+        "200":
+          description: The image.
+          headers:
+            X-Specula-Job-Id: {schema: {type: string}}
+            Content-Location: {description: "/v1/jobs/{id}/image", schema: {type: string}}
+            X-Specula-Render-Status: {schema: {type: string, enum: [completed, time_limit]}}
+            X-Specula-Render-Seconds: {schema: {type: number}}
+          content:
+            image/png: {schema: {type: string, format: binary}}
+            image/x-exr: {schema: {type: string, format: binary}}
+        "400": {$ref: "#/components/responses/BadScene"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "406": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "429": {$ref: "#/components/responses/QueueFull"}
+        "500": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/ShuttingDown"}
+  /v1/openapi.yaml:
+    get:
+      tags: [operations]
+      summary: This document
+      security: []
+      responses:
+        "200":
+          description: OpenAPI 3.0 YAML.
+          content:
+            application/yaml: {schema: {type: string}}
+  /healthz:
+    get:
+      tags: [operations]
+      summary: Liveness (the process answers)
+      security: []
+      responses:
+        "200":
+          description: Alive.
+          content:
+            application/json:
+              schema: {type: object, properties: {status: {type: string, enum: [ok]}}}
+  /readyz:
+    get:
+      tags: [operations]
+      summary: Readiness (accepting jobs); 503 while draining after SIGTERM
+      security: []
+      responses:
+        "200":
+          description: Ready.
+          content:
+            application/json:
+              schema: {type: object, properties: {status: {type: string, enum: [ready]}}}
+        "503": {$ref: "#/components/responses/ShuttingDown"}
+  /metrics:
+    get:
+      tags: [operations]
+      summary: Prometheus metrics
+      description: |
+        specula_jobs{state}, specula_queue_depth, specula_jobs_running, specula_workers (gauges);
+        specula_jobs_finished_total{state}, specula_render_seconds_total, specula_rays_traced_total,
+        specula_http_requests_total{route,status} (counters; route is the pattern, e.g. /v1/jobs/{id}).
+      security: []
+      responses:
+        "200":
+          description: Text exposition format 0.0.4.
+          content:
+            text/plain: {schema: {type: string}}
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+  parameters:
+    JobId:
+      name: id
+      in: path
+      required: true
+      schema: {type: string, pattern: "^[0-9a-f]{32}$"}
+  headers:
+    Location:
+      description: /v1/jobs/{id}
+      schema: {type: string}
+    RetryAfter:
+      description: Seconds to wait before trying again.
+      schema: {type: integer}
+  responses:
+    Problem:
+      description: A problem document.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    BadScene:
+      description: invalid-json or invalid-scene, with every error's JSON Pointer.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/SceneProblem"}
+    Unauthorized:
+      description: unauthorized (missing or wrong bearer token).
+      headers:
+        WWW-Authenticate: {schema: {type: string}}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    NotFound:
+      description: not-found.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    Conflict:
+      description: image-not-ready (queued or running), no-image (failed or canceled) or job-finished.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    TooLarge:
+      description: payload-too-large (body over --max-body-bytes) or image-too-large (pixels over --max-pixels).
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    UnsupportedMediaType:
+      description: unsupported-media-type (the body must be application/json).
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    QueueFull:
+      description: queue-full.
+      headers:
+        Retry-After: {$ref: "#/components/headers/RetryAfter"}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    ShuttingDown:
+      description: shutting-down (the server is draining after SIGTERM).
+      headers:
+        Retry-After: {$ref: "#/components/headers/RetryAfter"}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+  schemas:
+    Scene:
+      type: object
+      description: A scene document, version 1, as specified in docs/scene-format.md.
+      required: [image, camera, objects]
+      additionalProperties: true
+    JobState:
+      type: string
+      enum: [queued, running, succeeded, failed, canceled]
+    JobStatus:
+      type: object
+      required: [id, state, image, progress, created_at, links]
+      properties:
+        id: {type: string, pattern: "^[0-9a-f]{32}$", description: 128 random bits}
+        state: {$ref: "#/components/schemas/JobState"}
+        queue_position: {type: integer, minimum: 1, description: "only when queued; 1 = next to start"}
+        image:
+          type: object
+          required: [width, height, format]
+          properties:
+            width: {type: integer}
+            height: {type: integer}
+            format: {type: string, enum: [png, exr]}
+        progress:
+          type: object
+          description: Never decreases. fraction = samples_done / samples_planned (1 once succeeded).
+          required: [fraction, samples_done, samples_planned, tiles_done, tiles_total, rays, elapsed_s]
+          properties:
+            fraction: {type: number, minimum: 0, maximum: 1}
+            samples_done: {type: integer}
+            samples_planned: {type: integer}
+            tiles_done: {type: integer, description: tile passes done}
+            tiles_total: {type: integer}
+            rays: {type: integer}
+            elapsed_s: {type: number}
+        result:
+          type: object
+          description: Present once succeeded.
+          properties:
+            render_status:
+              type: string
+              enum: [completed, time_limit]
+              description: time_limit when the scene's own render.time_limit_s stopped it early
+            render_seconds: {type: number}
+            rays: {type: integer}
+            samples: {type: integer}
+            image_bytes: {type: integer}
+        error:
+          type: object
+          description: Present once failed or canceled.
+          required: [reason, message]
+          properties:
+            reason:
+              type: string
+              enum: [interrupted, time_limit, render_error, canceled, client_disconnected, shutdown]
+            message: {type: string}
+        created_at: {type: string, format: date-time}
+        started_at: {type: string, format: date-time}
+        finished_at: {type: string, format: date-time}
+        links:
+          type: object
+          properties:
+            self: {type: string}
+            image: {type: string}
+            events: {type: string}
+    Problem:
+      type: object
+      description: RFC 9457 problem details.
+      required: [type, title, status]
+      properties:
+        type:
+          type: string
+          format: uri
+          enum:
+            - https://specula.dev/problems/invalid-json
+            - https://specula.dev/problems/invalid-scene
+            - https://specula.dev/problems/invalid-parameter
+            - https://specula.dev/problems/unauthorized
+            - https://specula.dev/problems/not-found
+            - https://specula.dev/problems/method-not-allowed
+            - https://specula.dev/problems/not-acceptable
+            - https://specula.dev/problems/image-not-ready
+            - https://specula.dev/problems/no-image
+            - https://specula.dev/problems/job-finished
+            - https://specula.dev/problems/payload-too-large
+            - https://specula.dev/problems/image-too-large
+            - https://specula.dev/problems/unsupported-media-type
+            - https://specula.dev/problems/idempotency-key-reused
+            - https://specula.dev/problems/queue-full
+            - https://specula.dev/problems/render-failed
+            - https://specula.dev/problems/internal
+            - https://specula.dev/problems/shutting-down
+        title: {type: string}
+        status: {type: integer}
+        detail: {type: string}
+        job_id: {type: string, description: for problems about one job}
+        state: {type: string, description: the job's state, for problems about one job}
+        reason: {type: string, description: "render-failed: the job's error reason"}
+        pointer: {type: string, description: JSON Pointer of the offending value}
+        limit: {type: integer, description: the limit that was exceeded}
+    SceneProblem:
+      allOf:
+        - $ref: "#/components/schemas/Problem"
+        - type: object
+          required: [errors, pointer]
+          properties:
+            errors:
+              type: array
+              items:
+                type: object
+                required: [pointer, message]
+                properties:
+                  pointer: {type: string, description: "RFC 6901 JSON Pointer; empty for the whole document"}
+                  message: {type: string}

@@ -1,0 +1,137 @@
+#include "api/problem.h"
+
+namespace specula::api {
+
+nlohmann::json Problem::toJson() const {
+  nlohmann::json j = extensions.is_object() ? extensions : nlohmann::json::object();
+  j["type"] = kProblemTypeBase + slug;
+  j["title"] = title;
+  j["status"] = status;
+  if (!detail.empty()) j["detail"] = detail;
+  return j;
+}
+
+namespace problems {
+namespace {
+
+Problem make(int status, const char* slug, const char* title, std::string detail) {
+  Problem p;
+  p.status = status;
+  p.slug = slug;
+  p.title = title;
+  p.detail = std::move(detail);
+  return p;
+}
+
+Problem withIssues(Problem p, const SceneError& error) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const SceneIssue& issue : error.issues()) list.push_back({{"pointer", issue.pointer}, {"message", issue.message}});
+  p.extensions["errors"] = list;
+  if (!error.issues().empty()) p.extensions["pointer"] = error.issues().front().pointer;
+  return p;
+}
+
+Problem forJob(Problem p, const std::string& jobId, const std::string& state) {
+  p.extensions["job_id"] = jobId;
+  if (!state.empty()) p.extensions["state"] = state;
+  return p;
+}
+
+}  // namespace
+
+Problem invalidJson(const SceneError& error) {
+  return withIssues(make(400, "invalid-json", "Request body is not valid JSON", formatIssues(error.issues())), error);
+}
+
+Problem invalidScene(const SceneError& error) {
+  const size_t n = error.issues().size();
+  return withIssues(make(400, "invalid-scene", "Scene document is invalid",
+                         std::to_string(n) + (n == 1 ? " error: " : " errors, the first: ") +
+                             formatIssues({error.issues().front()})),
+                    error);
+}
+
+Problem invalidParameter(const std::string& detail) {
+  return make(400, "invalid-parameter", "Invalid request parameter", detail);
+}
+
+Problem unauthorized() {
+  return make(401, "unauthorized", "Missing or wrong bearer token",
+              "send the header \"Authorization: Bearer <token>\" with the server's API token");
+}
+
+Problem notFound(const std::string& detail) { return make(404, "not-found", "Not found", detail); }
+
+Problem methodNotAllowed(const std::string& method, const std::string& allow) {
+  Problem p = make(405, "method-not-allowed", "Method not allowed", method + " is not allowed here; allowed: " + allow);
+  p.extensions["allow"] = allow;
+  return p;
+}
+
+Problem notAcceptable(const std::string& detail) {
+  return make(406, "not-acceptable", "No acceptable representation", detail);
+}
+
+Problem imageNotReady(const std::string& jobId, const std::string& state) {
+  return forJob(make(409, "image-not-ready", "Image not ready",
+                     "the job is " + state + "; poll its status, or ask for ?partial=1 while it is running"),
+                jobId, state);
+}
+
+Problem noImage(const std::string& jobId, const std::string& state) {
+  return forJob(make(409, "no-image", "Job has no image", "the job " + state + " without an image"), jobId, state);
+}
+
+Problem jobFinished(const std::string& jobId, const std::string& state) {
+  return forJob(make(409, "job-finished", "Job already finished", "the job has already " + state), jobId, state);
+}
+
+Problem payloadTooLarge(unsigned long long limitBytes) {
+  Problem p = make(413, "payload-too-large", "Request body too large",
+                   "the body exceeds the limit of " + std::to_string(limitBytes) + " bytes");
+  p.extensions["limit"] = limitBytes;
+  return p;
+}
+
+Problem imageTooLarge(long long pixels, long long limit) {
+  Problem p = make(413, "image-too-large", "Image too large",
+                   "width x height = " + std::to_string(pixels) + " pixels, over the limit of " +
+                       std::to_string(limit));
+  p.extensions["pointer"] = "/image";
+  p.extensions["limit"] = limit;
+  return p;
+}
+
+Problem unsupportedMediaType(const std::string& got) {
+  return make(415, "unsupported-media-type", "Unsupported media type",
+              "the body must be application/json, got " + (got.empty() ? std::string("no Content-Type") : got));
+}
+
+Problem idempotencyKeyReused(const std::string& jobId) {
+  return forJob(make(422, "idempotency-key-reused", "Idempotency key reused",
+                     "this Idempotency-Key was already used for a different request body"),
+                jobId, "");
+}
+
+Problem queueFull(int retryAfterS) {
+  Problem p = make(429, "queue-full", "Job queue is full", "too many jobs are queued or running; retry later");
+  p.retryAfterS = retryAfterS;
+  return p;
+}
+
+Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message) {
+  Problem p = forJob(make(500, "render-failed", "Render failed", message), jobId, "");
+  p.extensions["reason"] = reason;
+  return p;
+}
+
+Problem internalError(const std::string& detail) { return make(500, "internal", "Internal server error", detail); }
+
+Problem shuttingDown() {
+  Problem p = make(503, "shutting-down", "Server is shutting down", "the server accepts no new jobs; retry later");
+  p.retryAfterS = 5;
+  return p;
+}
+
+}  // namespace problems
+}  // namespace specula::api

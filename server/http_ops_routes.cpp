@@ -1,0 +1,47 @@
+// Operations: liveness, readiness, Prometheus metrics, the OpenAPI document, and an index.
+#include "server/http_routes.h"
+#include "server/http_util.h"
+#include "specula_openapi_yaml.h"  // generated from api/openapi.yaml at configure time
+
+namespace specula::server {
+
+std::vector<Route> opsRoutes(RouteContext& ctx) {
+  std::vector<Route> routes;
+  routes.push_back({"GET", "/", "/",
+                    [](const httplib::Request&, httplib::Response& res) {
+                      http::sendJson(res, 200,
+                                     {{"name", "specula"},
+                                      {"links",
+                                       {{"jobs", "/v1/jobs"},
+                                        {"render", "/v1/render"},
+                                        {"openapi", "/v1/openapi.yaml"},
+                                        {"metrics", "/metrics"},
+                                        {"health", "/healthz"},
+                                        {"ready", "/readyz"}}}});
+                    },
+                    true});
+  routes.push_back({"GET", "/healthz", "/healthz",
+                    [](const httplib::Request&, httplib::Response& res) {
+                      http::sendJson(res, 200, {{"status", "ok"}});
+                    },
+                    true});
+  routes.push_back({"GET", "/readyz", "/readyz",
+                    [&ctx](const httplib::Request&, httplib::Response& res) {
+                      if (!ctx.jobs.accepting()) return http::sendProblem(res, api::problems::shuttingDown());
+                      http::sendJson(res, 200, {{"status", "ready"}});
+                    },
+                    true});
+  routes.push_back({"GET", "/metrics", "/metrics",
+                    [&ctx](const httplib::Request&, httplib::Response& res) {
+                      res.set_content(ctx.metrics.exposition(ctx.jobs.gauges()), "text/plain; version=0.0.4; charset=utf-8");
+                    },
+                    true});
+  routes.push_back({"GET", "/v1/openapi.yaml", "/v1/openapi.yaml",
+                    [](const httplib::Request&, httplib::Response& res) {
+                      res.set_content(kSpeculaOpenApiYaml, "application/yaml");
+                    },
+                    true});
+  return routes;
+}
+
+}  // namespace specula::server

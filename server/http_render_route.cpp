@@ -1,0 +1,71 @@
+// POST /v1/render: the synchronous render. The job goes through the same queue as any other (the
+// limits and the worker pool apply, and it is listed under /v1/jobs); the handler waits for it and
+// answers with the image. A client that hangs up cancels its job.
+#include "server/http_routes.h"
+#include "server/http_util.h"
+#include "server/peer_socket.h"
+
+namespace specula::server {
+namespace {
+
+namespace problems = api::problems;
+using api::JobState;
+
+constexpr auto kPoll = std::chrono::milliseconds(100);
+
+void answer(RouteContext& ctx, httplib::Response& res, const Job& job) {
+  const api::JobStatus s = ctx.jobs.status(job);
+  res.set_header("X-Specula-Job-Id", s.id);
+  if (s.state == JobState::Succeeded) {
+    const ImageBytes bytes = ctx.jobs.image(job);
+    if (!bytes) return http::sendProblem(res, problems::internalError("the image of job " + s.id + " is missing"));
+    res.set_header("Content-Location", "/v1/jobs/" + s.id + "/image");
+    res.set_header("X-Specula-Render-Status", s.result->renderStatus);
+    res.set_header("X-Specula-Render-Seconds", std::to_string(s.result->renderSeconds));
+    return http::sendImage(res, *bytes, s.format);
+  }
+  const api::JobError error = s.error.value_or(api::JobError{"unknown", "the job ended without a result"});
+  if (s.state == JobState::Canceled && error.reason == "shutdown") return http::sendProblem(res, problems::shuttingDown());
+  if (s.state == JobState::Canceled) {
+    api::Problem p = problems::noImage(s.id, "was canceled");
+    p.extensions["reason"] = error.reason;
+    return http::sendProblem(res, p);
+  }
+  http::sendProblem(res, problems::renderFailed(s.id, error.reason, error.message));
+}
+
+void render(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  if (!ctx.jobs.accepting()) return http::sendProblem(res, problems::shuttingDown());
+  auto parsed = http::readSceneRequest(req, ctx.config);
+  if (auto* p = std::get_if<api::Problem>(&parsed)) return http::sendProblem(res, *p);
+  auto& request = std::get<http::SceneRequest>(parsed);
+  const auto format = http::negotiateImage(req.get_header_value("Accept"), request.scene.image.format);
+  if (!format) return http::sendProblem(res, problems::notAcceptable("renders are image/png or image/x-exr"));
+  request.scene.image.format = *format;
+
+  const JobService::Submission sub = ctx.jobs.submit(std::move(request.scene), JobOrigin{std::nullopt, request.digest});
+  if (sub.admission == JobService::Admission::QueueFull)
+    return http::sendProblem(res, problems::queueFull(ctx.jobs.retryAfterSeconds()));
+  if (sub.admission != JobService::Admission::Accepted) return http::sendProblem(res, problems::shuttingDown());
+
+  const PeerWatch peer(req);
+  uint64_t seen = sub.job->version();
+  while (!api::isTerminal(sub.job->state())) {
+    seen = sub.job->waitForChange(seen, kPoll);
+    if (peer.closed()) {
+      ctx.jobs.cancel(sub.job, CancelReason::ClientDisconnected);
+      res.status = 499;  // nginx's "client closed request", for the access log; nobody reads it
+      return;
+    }
+  }
+  answer(ctx, res, *sub.job);
+}
+
+}  // namespace
+
+std::vector<Route> renderRoutes(RouteContext& ctx) {
+  return {{"POST", "/v1/render", "/v1/render",
+           [&ctx](const httplib::Request& req, httplib::Response& res) { render(ctx, req, res); }}};
+}
+
+}  // namespace specula::server

@@ -1,0 +1,35 @@
+#pragma once
+// The route table of `specula serve`. Handlers only parse, enqueue and read status: rendering
+// happens on the job service's workers. The table is also what the access log and the metrics use
+// to name a request by its route pattern ("/v1/jobs/{id}") rather than its raw path.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <httplib.h>
+
+#include "server/job_service.h"
+#include "server/metrics.h"
+#include "server/serve_config.h"
+
+namespace specula::server {
+
+struct RouteContext {
+  JobService& jobs;
+  Metrics& metrics;
+  const cli::ServeConfig& config;
+};
+
+struct Route {
+  std::string method;   // GET, POST, DELETE
+  std::string pattern;  // httplib regex matched against the whole path
+  std::string label;    // the pattern as documented, for logs and metrics
+  httplib::Server::Handler handler;
+  bool open = false;    // served without the bearer token
+};
+
+std::vector<Route> jobRoutes(RouteContext& ctx);     // /v1/jobs...
+std::vector<Route> renderRoutes(RouteContext& ctx);  // POST /v1/render
+std::vector<Route> opsRoutes(RouteContext& ctx);     // /, /healthz, /readyz, /metrics, /v1/openapi.yaml
+
+}  // namespace specula::server

@@ -1,0 +1,134 @@
+#include "server/http_server.h"
+
+#include <map>
+#include <memory>
+#include <regex>
+#include <set>
+
+#include "server/access_log.h"
+#include "server/http_util.h"
+
+namespace specula::server {
+namespace {
+
+namespace problems = api::problems;
+
+struct RouteMatcher {
+  std::vector<std::pair<std::regex, const Route*>> patterns;  // one per distinct pattern
+  std::vector<Route> routes;
+
+  const Route* find(const std::string& path) const {
+    for (const auto& [re, route] : patterns)
+      if (std::regex_match(path, re)) return route;
+    return nullptr;
+  }
+};
+
+void addHandler(httplib::Server& svr, const std::string& method, const std::string& pattern,
+                httplib::Server::Handler handler) {
+  if (method == "GET") svr.Get(pattern, std::move(handler));
+  else if (method == "POST") svr.Post(pattern, std::move(handler));
+  else if (method == "PUT") svr.Put(pattern, std::move(handler));
+  else if (method == "PATCH") svr.Patch(pattern, std::move(handler));
+  else if (method == "DELETE") svr.Delete(pattern, std::move(handler));
+}
+
+// httplib answers 404 for a known path with the wrong method; RFC 9110 wants 405 with Allow.
+void addMethodFallbacks(httplib::Server& svr, const std::vector<Route>& routes) {
+  std::map<std::string, std::set<std::string>> allowed;
+  for (const Route& r : routes) allowed[r.pattern].insert(r.method);
+  for (const auto& [pattern, methods] : allowed) {
+    std::string allow;
+    for (const std::string& m : methods) allow += (allow.empty() ? "" : ", ") + m;
+    for (const char* m : {"GET", "POST", "PUT", "PATCH", "DELETE"}) {
+      if (methods.count(m)) continue;
+      addHandler(svr, m, pattern, [allow](const httplib::Request& req, httplib::Response& res) {
+        http::sendProblem(res, problems::methodNotAllowed(req.method, allow));
+      });
+    }
+  }
+}
+
+void setCorsHeaders(httplib::Response& res, const std::string& origin) {
+  res.set_header("Access-Control-Allow-Origin", origin);
+  if (origin != "*") res.set_header("Vary", "Origin");
+  res.set_header("Access-Control-Expose-Headers",
+                 "Location, Retry-After, Content-Location, Idempotent-Replayed, X-Specula-Job-Id, "
+                 "X-Specula-Render-Status, X-Specula-Render-Seconds, X-Specula-Partial, X-Specula-Progress");
+}
+
+api::Problem problemForBareError(const httplib::Request& req, int status, const cli::ServeConfig& config) {
+  switch (status) {
+    case 404: return problems::notFound("no route for " + req.method + " " + req.path);
+    case 413: return problems::payloadTooLarge(config.maxBodyBytes);
+    case 400: return problems::invalidParameter("the request is malformed");
+    default: {
+      api::Problem p;
+      p.status = status;
+      p.slug = "http-" + std::to_string(status);
+      p.title = "HTTP error " + std::to_string(status);
+      return p;
+    }
+  }
+}
+
+}  // namespace
+
+void configureServer(httplib::Server& svr, RouteContext& ctx) {
+  auto matcher = std::make_shared<RouteMatcher>();
+  for (auto* group : {&jobRoutes, &renderRoutes, &opsRoutes})
+    for (Route& r : (*group)(ctx)) matcher->routes.push_back(std::move(r));
+  std::set<std::string> seen;
+  for (const Route& r : matcher->routes) {
+    addHandler(svr, r.method, r.pattern, r.handler);
+    if (seen.insert(r.pattern).second) matcher->patterns.emplace_back(std::regex(r.pattern), &r);
+  }
+  addMethodFallbacks(svr, matcher->routes);
+
+  const cli::ServeConfig& config = ctx.config;
+  svr.set_pre_routing_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
+    markRequestStart();
+    if (!config.corsOrigin.empty()) {
+      setCorsHeaders(res, config.corsOrigin);
+      if (req.method == "OPTIONS") {  // preflight: answered before auth, as browsers send no token
+        res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE, OPTIONS");
+        res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Accept, Idempotency-Key");
+        res.set_header("Access-Control-Max-Age", "600");
+        res.status = 204;
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    const Route* route = matcher->find(req.path);
+    if (!config.apiToken.empty() && !(route && route->open) && !http::bearerMatches(req, config.apiToken)) {
+      http::sendProblem(res, problems::unauthorized());
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  svr.set_error_handler([&config](const httplib::Request& req, httplib::Response& res) {
+    if (res.body.empty() && !res.content_length_) http::sendProblem(res, problemForBareError(req, res.status, config));
+  });
+  svr.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "unknown error";
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    http::sendProblem(res, problems::internalError(what));
+  });
+  svr.set_logger([matcher, &ctx](const httplib::Request& req, const httplib::Response& res) {
+    const Route* route = matcher->find(req.path);
+    const std::string label = route ? route->label : "unmatched";
+    ctx.metrics.countRequest(label, res.status);
+    logAccess(req, res, label);
+  });
+
+  svr.set_payload_max_length(config.maxBodyBytes);
+  svr.set_keep_alive_max_count(100);
+  const int threads = config.httpThreads;
+  svr.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
+}
+
+}  // namespace specula::server

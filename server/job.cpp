@@ -1,0 +1,176 @@
+#include "server/job.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+
+namespace specula::server {
+
+using api::JobState;
+
+JobOutcome canceledOutcome(CancelReason why, double timeLimitS) {
+  JobOutcome o;
+  o.state = JobState::Canceled;
+  switch (why) {
+    case CancelReason::TimeLimit: {
+      o.state = JobState::Failed;
+      char msg[96];
+      std::snprintf(msg, sizeof msg, "time limit exceeded (the server allows %g s per job)", timeLimitS);
+      o.error = api::JobError{"time_limit", msg};
+      break;
+    }
+    case CancelReason::Shutdown:
+      o.error = api::JobError{"shutdown", "the server shut down before the job finished"};
+      break;
+    case CancelReason::ClientDisconnected:
+      o.error = api::JobError{"client_disconnected", "the client of the synchronous render disconnected"};
+      break;
+    case CancelReason::Client:
+    case CancelReason::None:
+      o.error = api::JobError{"canceled", "canceled by a client request"};
+      break;
+  }
+  return o;
+}
+
+std::string newJobId() {
+  // std::random_device reads the kernel's CSPRNG on Linux: ids cannot be guessed from others.
+  static std::random_device device;
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::string id;
+  for (int i = 0; i < 4; ++i) {
+    char part[9];
+    std::snprintf(part, sizeof part, "%08x", unsigned(device()));
+    id += part;
+  }
+  return id;
+}
+
+bool isJobId(const std::string& text) {
+  return text.size() == 32 &&
+         std::all_of(text.begin(), text.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+}
+
+double unixNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+Job::Job(std::string id, JobOrigin origin, SceneDesc scene, double createdAt)
+    : id_(std::move(id)), origin_(std::move(origin)), imageSettings_(scene.image) {
+  status_.id = id_;
+  status_.width = scene.image.width;
+  status_.height = scene.image.height;
+  status_.format = scene.image.format;
+  status_.progress.samplesPlanned = int64_t(scene.image.width) * scene.image.height * scene.render.spp;
+  status_.createdAt = createdAt;
+  scene_ = std::move(scene);
+}
+
+Job::Job(JobOrigin origin, api::JobStatus finished)
+    : id_(finished.id), origin_(std::move(origin)), status_(std::move(finished)) {
+  imageSettings_.width = status_.width;
+  imageSettings_.height = status_.height;
+  imageSettings_.format = status_.format;
+}
+
+api::JobStatus Job::status() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return status_;
+}
+
+JobState Job::state() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return status_.state;
+}
+
+uint64_t Job::version() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return version_;
+}
+
+uint64_t Job::waitForChange(uint64_t seen, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait_for(lock, timeout, [&] { return version_ != seen; });
+  return version_;
+}
+
+void Job::changed() {
+  ++version_;
+  cv_.notify_all();
+}
+
+std::optional<SceneDesc> Job::start() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (status_.state != JobState::Queued || cancel_) return std::nullopt;
+  status_.state = JobState::Running;
+  status_.startedAt = unixNow();
+  changed();
+  std::optional<SceneDesc> scene = std::move(scene_);
+  scene_.reset();
+  return scene;
+}
+
+void Job::attachFilm(std::shared_ptr<const Film> film) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  film_ = std::move(film);
+}
+
+void Job::progress(const RenderProgress& p) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (status_.state != JobState::Running) return;
+  api::JobProgress& q = status_.progress;
+  q.samplesDone = std::max(q.samplesDone, p.samplesDone);
+  q.samplesPlanned = std::max<int64_t>(p.samplesPlanned, 1);
+  q.tilesDone = std::max(q.tilesDone, p.tilesDone);
+  q.tilesTotal = p.tilesTotal;
+  q.rays = std::max(q.rays, p.rays);
+  q.elapsedS = std::max(q.elapsedS, p.elapsedS);
+  q.fraction = std::max(q.fraction, std::min(1.0, double(q.samplesDone) / double(q.samplesPlanned)));
+  changed();
+}
+
+bool Job::finish(JobOutcome outcome) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (api::isTerminal(status_.state)) return false;
+  status_.state = outcome.state;
+  status_.result = std::move(outcome.result);
+  status_.error = std::move(outcome.error);
+  status_.finishedAt = unixNow();
+  if (status_.state == JobState::Succeeded) status_.progress.fraction = 1.0;
+  image_ = std::move(outcome.image);
+  film_.reset();
+  scene_.reset();
+  changed();
+  return true;
+}
+
+bool Job::requestCancel(CancelReason why) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (api::isTerminal(status_.state)) return false;
+  if (cancelReason_ == CancelReason::None) cancelReason_ = why;
+  cancel_ = true;
+  return true;
+}
+
+CancelReason Job::cancelReason() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cancelReason_;
+}
+
+std::shared_ptr<const Film> Job::film() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return film_;
+}
+
+ImageBytes Job::image() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return image_;
+}
+
+void Job::dropImage() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  image_.reset();
+}
+
+}  // namespace specula::server

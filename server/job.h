@@ -1,0 +1,93 @@
+#pragma once
+// One render job: its scene until a worker takes it, its state machine
+// (queued -> running -> succeeded | failed | canceled, or queued -> canceled), monotone progress,
+// the film of the running render (for previews) and, once finished, the encoded image.
+// Thread-safe: HTTP threads read and cancel, one worker drives it.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/job_status.h"
+#include "core/render/film.h"
+#include "core/render/renderer.h"
+#include "core/scene/scene_desc.h"
+
+namespace specula::server {
+
+using ImageBytes = std::shared_ptr<const std::vector<unsigned char>>;
+
+enum class CancelReason { None, Client, ClientDisconnected, Shutdown, TimeLimit };
+
+// How a job ended, as the worker (or a cancel of a queued job) reports it.
+struct JobOutcome {
+  api::JobState state = api::JobState::Failed;
+  std::optional<api::JobResult> result;
+  std::optional<api::JobError> error;
+  ImageBytes image;  // when succeeded
+};
+JobOutcome canceledOutcome(CancelReason why, double timeLimitS = 0);
+
+// Who submitted it, for Idempotency-Key replays (the digest is of the request body).
+struct JobOrigin {
+  std::optional<std::string> idempotencyKey;
+  uint64_t digest = 0;
+};
+
+std::string newJobId();                      // 128 random bits as 32 lowercase hex digits
+bool isJobId(const std::string& text);       // the shape newJobId makes
+double unixNow();
+
+class Job {
+ public:
+  Job(std::string id, JobOrigin origin, SceneDesc scene, double createdAt);  // queued
+  Job(JobOrigin origin, api::JobStatus finished);                            // reloaded, terminal
+
+  const std::string& id() const { return id_; }
+  const JobOrigin& origin() const { return origin_; }
+  const ImageSettings& imageSettings() const { return imageSettings_; }  // how to encode previews
+  api::JobStatus status() const;  // snapshot; queuePosition is the queue's to fill
+  api::JobState state() const;
+  // A counter that grows with every change; waitForChange returns when it differs from `seen`
+  // (or at the timeout) and gives the current value.
+  uint64_t version() const;
+  uint64_t waitForChange(uint64_t seen, std::chrono::milliseconds timeout) const;
+
+  // Worker side. start() moves queued -> running and hands over the scene; nullopt when a cancel
+  // came first (the worker then finishes the job as canceled).
+  std::optional<SceneDesc> start();
+  void attachFilm(std::shared_ptr<const Film> film);
+  void progress(const RenderProgress& p);
+  // Any -> terminal, once (later calls are ignored and return false).
+  bool finish(JobOutcome outcome);
+
+  // Client side. Returns false when the job had already finished; the first reason wins.
+  bool requestCancel(CancelReason why);
+  CancelReason cancelReason() const;
+  const std::atomic<bool>* cancelFlag() const { return &cancel_; }
+  std::shared_ptr<const Film> film() const;  // while running
+  ImageBytes image() const;                  // when succeeded and kept in memory
+  void dropImage();                          // once persisted, the store serves it
+
+ private:
+  void changed();  // under mutex_
+
+  const std::string id_;
+  const JobOrigin origin_;
+  ImageSettings imageSettings_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  uint64_t version_ = 0;
+  api::JobStatus status_;
+  std::optional<SceneDesc> scene_;
+  std::shared_ptr<const Film> film_;
+  ImageBytes image_;
+  std::atomic<bool> cancel_{false};
+  CancelReason cancelReason_ = CancelReason::None;
+};
+
+}  // namespace specula::server

@@ -1,0 +1,21 @@
+#pragma once
+// What a worker does with one job: build the Embree scene, render with progress and
+// cancellation (a client, shutdown, or the server's hard time limit), encode the image.
+// Every failure becomes the job's outcome; nothing escapes to the worker thread.
+#include <functional>
+
+#include "server/job.h"
+
+namespace specula::server {
+
+struct RunSettings {
+  int threads = 1;           // render threads
+  double timeLimitS = 0;     // hard cap from start to finish; 0 = none
+};
+
+// Requires job.start() to have handed over `scene`. Reports the render's seconds and rays
+// through `onRendered` (for the metrics) and returns the outcome for Job::finish.
+JobOutcome runJob(Job& job, SceneDesc scene, const RunSettings& settings,
+                  const std::function<void(const RenderStats&)>& onRendered);
+
+}  // namespace specula::server

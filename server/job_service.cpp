@@ -1,0 +1,233 @@
+#include "server/job_service.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace specula::server {
+
+using api::JobState;
+
+JobService::JobService(ServiceSettings settings, Metrics& metrics)
+    : settings_(std::move(settings)), metrics_(metrics), store_(settings_.dataDir) {
+  for (StoredJob& s : store_.load()) {
+    auto job = std::make_shared<Job>(s.origin, std::move(s.status));
+    if (job->origin().idempotencyKey) keys_[*job->origin().idempotencyKey] = job->id();
+    jobs_[job->id()] = std::move(job);
+  }
+  queue_ = std::make_unique<JobQueue>(settings_.workers, settings_.queue,
+                                      [this](const std::shared_ptr<Job>& job) { work(job); });
+  expiry_ = std::thread([this] { expireLoop(); });
+}
+
+JobService::~JobService() { shutdown(0); }
+
+JobService::Submission JobService::submit(SceneDesc scene, JobOrigin origin) {
+  auto job = std::make_shared<Job>(newJobId(), origin, std::move(scene), unixNow());
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!accepting_) return {Admission::ShuttingDown, nullptr};
+    if (origin.idempotencyKey) {
+      if (const auto k = keys_.find(*origin.idempotencyKey); k != keys_.end()) {
+        const auto& earlier = jobs_.at(k->second);
+        return {earlier->origin().digest == origin.digest ? Admission::Replayed : Admission::KeyReused, earlier};
+      }
+    }
+  }
+  // The marker goes down before a worker can see the job (a crash from here on is "interrupted").
+  store_.markSubmitted(*job);
+  std::lock_guard<std::mutex> lock(mutex_);
+  Admission admission = Admission::Accepted;
+  if (origin.idempotencyKey && keys_.count(*origin.idempotencyKey)) {
+    // Another request with this key won the race while the marker was written.
+    const auto& earlier = jobs_.at(keys_.at(*origin.idempotencyKey));
+    store_.remove(job->id());
+    return {earlier->origin().digest == origin.digest ? Admission::Replayed : Admission::KeyReused, earlier};
+  }
+  if (!accepting_) admission = Admission::ShuttingDown;
+  else if (auto pushed = queue_->push(job); pushed != JobQueue::Push::Accepted)
+    admission = pushed == JobQueue::Push::Full ? Admission::QueueFull : Admission::ShuttingDown;
+  if (admission != Admission::Accepted) {
+    store_.remove(job->id());
+    return {admission, nullptr};
+  }
+  jobs_[job->id()] = job;
+  if (origin.idempotencyKey) keys_[*origin.idempotencyKey] = job->id();
+  return {Admission::Accepted, job};
+}
+
+std::shared_ptr<Job> JobService::find(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = jobs_.find(id);
+  return it == jobs_.end() ? nullptr : it->second;
+}
+
+std::vector<api::JobStatus> JobService::list() const {
+  std::vector<std::shared_ptr<Job>> jobs;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, job] : jobs_) jobs.push_back(job);
+  }
+  std::vector<api::JobStatus> out;
+  for (const auto& job : jobs) out.push_back(status(*job));
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a.createdAt != b.createdAt ? a.createdAt < b.createdAt : a.id < b.id;
+  });
+  return out;
+}
+
+api::JobStatus JobService::status(const Job& job) const {
+  api::JobStatus s = job.status();
+  if (s.state == JobState::Queued) s.queuePosition = queue_->position(job);
+  return s;
+}
+
+bool JobService::cancel(const std::shared_ptr<Job>& job, CancelReason why) {
+  if (!job->requestCancel(why)) return false;
+  // Still waiting: no worker will see it, so it ends here. Running: the renderer stops within a tile.
+  if (queue_->remove(*job)) complete(job, canceledOutcome(why));
+  return true;
+}
+
+void JobService::forgetLocked(const Job& job) {
+  jobs_.erase(job.id());
+  if (job.origin().idempotencyKey) {
+    const auto k = keys_.find(*job.origin().idempotencyKey);
+    if (k != keys_.end() && k->second == job.id()) keys_.erase(k);
+  }
+}
+
+void JobService::remove(const std::shared_ptr<Job>& job) {
+  {
+    std::lock_guard<std::mutex> storeLock(storeMutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
+    forgetLocked(*job);
+    store_.remove(job->id());
+  }
+  cancel(job, CancelReason::Client);  // a running one finishes unsaved: complete() sees it is forgotten
+}
+
+ImageBytes JobService::image(const Job& job) const {
+  if (ImageBytes bytes = job.image()) return bytes;
+  const api::JobStatus s = job.status();
+  if (s.state != JobState::Succeeded) return nullptr;
+  auto bytes = store_.readImage(s.id, s.format);
+  return bytes ? std::make_shared<const std::vector<unsigned char>>(std::move(*bytes)) : nullptr;
+}
+
+bool JobService::accepting() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return accepting_;
+}
+
+int JobService::retryAfterSeconds() const {
+  double avg;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    avg = averageJobS_;
+  }
+  const double wait = avg * double(queue_->waiting() + 1) / double(settings_.workers);
+  return int(std::clamp(std::ceil(wait), 1.0, 300.0));
+}
+
+Metrics::Gauges JobService::gauges() const {
+  Metrics::Gauges g;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, job] : jobs_) ++g.jobs[job->state()];
+  }
+  g.queueDepth = queue_->waiting();
+  g.running = queue_->running();
+  g.workers = settings_.workers;
+  return g;
+}
+
+void JobService::work(const std::shared_ptr<Job>& job) {
+  std::optional<SceneDesc> scene = job->start();
+  if (!scene) {  // canceled between leaving the queue and starting
+    complete(job, canceledOutcome(job->cancelReason()));
+    return;
+  }
+  JobOutcome outcome = runJob(*job, std::move(*scene), settings_.run,
+                              [this](const RenderStats& stats) { metrics_.addRender(stats); });
+  complete(job, std::move(outcome));
+}
+
+void JobService::complete(const std::shared_ptr<Job>& job, JobOutcome outcome) {
+  const ImageBytes image = outcome.image;
+  if (!job->finish(std::move(outcome))) return;
+  const api::JobStatus s = job->status();
+  metrics_.countFinished(s.state);
+  {
+    std::lock_guard<std::mutex> storeLock(storeMutex_);
+    bool forgotten;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      forgotten = !jobs_.count(job->id());
+      if (s.startedAt && s.finishedAt) {
+        const double took = *s.finishedAt - *s.startedAt;
+        averageJobS_ = averageJobS_ == 0 ? took : 0.8 * averageJobS_ + 0.2 * took;
+      }
+    }
+    try {
+      if (forgotten) store_.remove(job->id());
+      else store_.saveFinished(*job, image);
+    } catch (const std::exception& e) {
+      // The job stays available from memory; only a restart would lose it.
+      std::fprintf(stderr, "specula serve: cannot persist job %s: %s\n", job->id().c_str(), e.what());
+      return;
+    }
+  }
+  if (store_.enabled()) job->dropImage();  // served from disk from now on
+}
+
+void JobService::expireLoop() {
+  const auto interval = std::chrono::duration<double>(std::clamp(settings_.keepFinishedS / 4, 0.2, 60.0));
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stopCv_.wait_for(lock, interval, [&] { return stopping_; })) {
+    const double cutoff = unixNow() - settings_.keepFinishedS;
+    std::vector<std::shared_ptr<Job>> expired;
+    for (const auto& [id, job] : jobs_) {
+      const api::JobStatus s = job->status();
+      if (s.finishedAt && *s.finishedAt < cutoff) expired.push_back(job);
+    }
+    lock.unlock();
+    for (const auto& job : expired) {
+      std::lock_guard<std::mutex> storeLock(storeMutex_);
+      std::lock_guard<std::mutex> relock(mutex_);
+      forgetLocked(*job);
+      store_.remove(job->id());
+    }
+    lock.lock();
+  }
+}
+
+void JobService::shutdown(double graceS, const std::function<bool()>& hurry) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!accepting_ && stopping_) return;
+    accepting_ = false;
+  }
+  for (const auto& job : queue_->close()) {
+    job->requestCancel(CancelReason::Shutdown);
+    complete(job, canceledOutcome(CancelReason::Shutdown));
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                                std::chrono::duration<double>(graceS));
+  while (!queue_->waitIdle(std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)))) {
+    if (std::chrono::steady_clock::now() >= deadline || (hurry && hurry())) break;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, job] : jobs_) job->requestCancel(CancelReason::Shutdown);  // no-op when finished
+  }
+  queue_->join();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  stopCv_.notify_all();
+  if (expiry_.joinable()) expiry_.join();
+}
+
+}  // namespace specula::server

@@ -1,0 +1,88 @@
+// `specula serve`: the HTTP render server. SIGTERM or SIGINT drains it: new jobs get 503, the
+// waiting ones are canceled, the running ones get --grace-seconds to finish (a second signal cuts
+// that short) and are canceled after; then the server stops and the process exits 0.
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <thread>
+
+#include <httplib.h>
+
+#include "server/cli_args.h"
+#include "server/commands.h"
+#include "server/http_server.h"
+#include "server/job_service.h"
+#include "server/serve_config.h"
+
+namespace specula::cli {
+
+int runServe(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::fputs(serveUsage().c_str(), stdout);
+      return 0;
+    }
+  ServeConfig config;
+  try {
+    config = loadServeConfig(argc, argv, 2);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "specula serve: %s\n%s", e.what(), serveUsage().c_str());
+    return 2;
+  }
+
+  // Every thread started from here on inherits the mask: the signals reach only sigwait below.
+  sigset_t stopSignals;
+  sigemptyset(&stopSignals);
+  sigaddset(&stopSignals, SIGTERM);
+  sigaddset(&stopSignals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
+
+  server::Metrics metrics;
+  std::unique_ptr<server::JobService> jobs;
+  try {
+    server::ServiceSettings settings;
+    settings.workers = config.workers;
+    settings.queue = config.queue;
+    settings.run = {config.threads, config.jobTimeLimitS};
+    settings.keepFinishedS = config.keepFinishedS;
+    settings.dataDir = config.dataDir;
+    jobs = std::make_unique<server::JobService>(settings, metrics);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "specula serve: --data-dir: %s\n", e.what());
+    return 2;
+  }
+
+  httplib::Server svr;
+  server::RouteContext ctx{*jobs, metrics, config};
+  server::configureServer(svr, ctx);
+  int port = config.port;
+  if (port == 0) port = svr.bind_to_any_port(config.host);
+  else if (!svr.bind_to_port(config.host, port)) port = -1;
+  if (port <= 0) {
+    std::fprintf(stderr, "specula serve: cannot listen on %s:%d\n", config.host.c_str(), config.port);
+    return 1;
+  }
+  std::fprintf(stderr, "specula serve: listening on http://%s:%d (%s)\n", config.host.c_str(), port,
+               describeConfig(config).c_str());
+  std::thread http([&svr] { svr.listen_after_bind(); });
+
+  int sig = 0;
+  sigwait(&stopSignals, &sig);
+  std::fprintf(stderr, "specula serve: %s: refusing new jobs, running ones have %g s to finish\n", strsignal(sig),
+               config.graceS);
+  jobs->shutdown(config.graceS, [&stopSignals] {
+    const timespec now{0, 0};
+    return sigtimedwait(&stopSignals, nullptr, &now) > 0;  // a second signal: stop waiting
+  });
+  svr.stop();
+  http.join();
+  jobs.reset();
+  std::fprintf(stderr, "specula serve: stopped\n");
+  return 0;
+}
+
+}  // namespace specula::cli

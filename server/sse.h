@@ -1,0 +1,15 @@
+#pragma once
+// GET /v1/jobs/{id}/events: a text/event-stream of the job's status. An `event: status` whenever
+// the status document changes (checked every 200 ms, sooner on a change), `: keep-alive` comments
+// when idle, and a final `event: done` with the last status, after which the stream ends.
+#include <memory>
+
+#include <httplib.h>
+
+#include "server/job_service.h"
+
+namespace specula::server {
+
+void streamJobEvents(httplib::Response& res, std::shared_ptr<Job> job, const JobService& jobs);
+
+}  // namespace specula::server

@@ -1,0 +1,149 @@
+// Every error status the API answers, each an RFC 9457 problem document with a stable type.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <thread>
+
+#include "server/api_helpers.h"
+#include "server/server_process.h"
+
+namespace specula::test {
+namespace {
+
+using nlohmann::json;
+using std::chrono::seconds;
+
+constexpr const char* kProblems = "https://specula.dev/problems/";
+
+// The response is a problem document of this status and type; returns its body.
+json expectProblem(const httplib::Result& res, int status, const std::string& slug) {
+  if (!res) {
+    ADD_FAILURE() << "no response: " << httplib::to_string(res.error());
+    return json::object();
+  }
+  EXPECT_EQ(res->status, status) << res->body;
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json") << res->body;
+  json body = json::parse(res->body, nullptr, false);
+  EXPECT_EQ(body.value("type", ""), kProblems + slug) << res->body;
+  EXPECT_EQ(body.value("status", 0), status);
+  EXPECT_FALSE(body.value("title", "").empty());
+  return body;
+}
+
+TEST(ServerErrors, MalformedJsonIs400) {
+  ServerProcess server;
+  auto c = server.client();
+  const json p = expectProblem(c->Post("/v1/jobs", "{\"image\": {", "application/json"), 400, "invalid-json");
+  ASSERT_TRUE(p["errors"].is_array());
+  EXPECT_NE(p["errors"][0]["message"].get<std::string>().find("invalid JSON"), std::string::npos) << p.dump();
+  expectProblem(c->Post("/v1/render", "", "application/json"), 400, "invalid-json");
+}
+
+TEST(ServerErrors, InvalidSceneIs400WithTheJsonPointer) {
+  ServerProcess server;
+  auto c = server.client();
+  json scene = json::parse(backgroundScene(8, 8));
+  scene["objects"] = {{{"type", "sphere"}, {"center", {0, 0, 0}}, {"radius", -1}, {"material", {{"color", 0.5}}}}};
+  scene["render"]["sampels"] = 4;
+  const json p = expectProblem(c->Post("/v1/jobs", scene.dump(), "application/json"), 400, "invalid-scene");
+  ASSERT_EQ(p["errors"].size(), 2u) << p.dump();
+  std::vector<std::string> pointers;
+  for (const json& e : p["errors"]) pointers.push_back(e["pointer"]);
+  EXPECT_NE(std::find(pointers.begin(), pointers.end(), "/objects/0/radius"), pointers.end()) << p.dump();
+  EXPECT_NE(std::find(pointers.begin(), pointers.end(), "/render/sampels"), pointers.end()) << p.dump();
+  EXPECT_EQ(p["pointer"], p["errors"][0]["pointer"]);
+  EXPECT_EQ(json::parse(c->Get("/v1/jobs")->body)["jobs"].size(), 0u);  // nothing was queued
+
+  // Limits of the deployment are scene errors too.
+  ServerProcess strict({{"--max-spp", "8"}});
+  auto s = strict.client();
+  const json q = expectProblem(s->Post("/v1/jobs", backgroundScene(8, 8, 0.5, 64), "application/json"), 400, "invalid-scene");
+  EXPECT_EQ(q["pointer"], "/render/spp");
+}
+
+TEST(ServerErrors, UnknownJobsAndRoutesAre404) {
+  ServerProcess server;
+  auto c = server.client();
+  expectProblem(c->Get("/v1/jobs/0123456789abcdef0123456789abcdef"), 404, "not-found");
+  expectProblem(c->Get("/v1/jobs/not-an-id/image"), 404, "not-found");
+  expectProblem(c->Post("/v1/jobs/0123456789abcdef0123456789abcdef/cancel"), 404, "not-found");
+  expectProblem(c->Get("/v2/anything"), 404, "not-found");
+  const auto wrongMethod = c->Put("/v1/jobs", "{}", "application/json");
+  expectProblem(wrongMethod, 405, "method-not-allowed");
+  EXPECT_EQ(wrongMethod->get_header_value("Allow"), "GET, POST");
+}
+
+TEST(ServerErrors, ImageOfAnUnfinishedJobIs409) {
+  ServerProcess server({{"--max-spp", "65536"}});
+  auto c = server.client();
+  const std::string id = postJob(*c, heavyScene())["id"];
+  const json p = expectProblem(c->Get("/v1/jobs/" + id + "/image"), 409, "image-not-ready");
+  EXPECT_EQ(p["job_id"], id);
+  c->Post("/v1/jobs/" + id + "/cancel");
+}
+
+TEST(ServerErrors, BodyOverTheLimitIs413) {
+  ServerProcess server({{"--max-body-bytes", "1000"}});
+  auto c = server.client();
+  json scene = json::parse(backgroundScene(8, 8));
+  scene["padding_key_that_is_long"] = std::string(2000, 'x');
+  const json p = expectProblem(c->Post("/v1/jobs", scene.dump(), "application/json"), 413, "payload-too-large");
+  EXPECT_EQ(p["limit"], 1000);
+}
+
+TEST(ServerErrors, ImageOverThePixelLimitIs413) {
+  ServerProcess server({{"--max-pixels", "1000"}});
+  auto c = server.client();
+  const json p = expectProblem(c->Post("/v1/jobs", backgroundScene(64, 64), "application/json"), 413, "image-too-large");
+  EXPECT_EQ(p["pointer"], "/image");
+  expectProblem(c->Post("/v1/render", backgroundScene(40, 40), "application/json"), 413, "image-too-large");
+  postJob(*c, backgroundScene(40, 25));  // exactly at the limit
+}
+
+TEST(ServerErrors, BodyThatIsNotJsonMediaTypeIs415) {
+  ServerProcess server;
+  auto c = server.client();
+  expectProblem(c->Post("/v1/jobs", backgroundScene(8, 8), "text/plain"), 415, "unsupported-media-type");
+  expectProblem(c->Post("/v1/render", backgroundScene(8, 8), "application/x-www-form-urlencoded"), 415,
+                "unsupported-media-type");
+  postJob(*c, backgroundScene(8, 8), 202, {{"Content-Type", "application/json; charset=utf-8"}});
+}
+
+TEST(ServerErrors, FullQueueIs429WithRetryAfter) {
+  ServerProcess server({{"--max-spp", "65536", "--workers", "1", "--queue", "1"}});
+  auto c = server.client();
+  const std::string running = postJob(*c, heavyScene())["id"];
+  const std::string waiting = postJob(*c, heavyScene())["id"];
+  for (const char* path : {"/v1/jobs", "/v1/render"}) {
+    const auto res = c->Post(path, backgroundScene(8, 8), "application/json");
+    expectProblem(res, 429, "queue-full");
+    ASSERT_TRUE(res->has_header("Retry-After"));
+    EXPECT_GE(std::stoi(res->get_header_value("Retry-After")), 1);
+  }
+  c->Post("/v1/jobs/" + waiting + "/cancel");
+  postJob(*c, backgroundScene(8, 8));  // room again
+  c->Post("/v1/jobs/" + running + "/cancel");
+}
+
+TEST(ServerErrors, DrainingServerAnswers503ThenExitsCleanly) {
+  ServerProcess server({{"--max-spp", "65536", "--grace-seconds", "60"}});
+  auto c = server.client();
+  const std::string id = postJob(*c, heavyScene())["id"];
+  waitForState(*c, id, "running");
+  server.signal(SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + seconds(20);
+  while (c->Get("/readyz")->status != 503 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  expectProblem(c->Get("/readyz"), 503, "shutting-down");
+  const auto refused = c->Post("/v1/jobs", backgroundScene(8, 8), "application/json");
+  expectProblem(refused, 503, "shutting-down");
+  EXPECT_TRUE(refused->has_header("Retry-After"));
+  expectProblem(c->Post("/v1/render", backgroundScene(8, 8), "application/json"), 503, "shutting-down");
+  EXPECT_EQ(getStatus(*c, id)["state"], "running");  // status is still served while draining
+  // The running job has its grace period; canceling it lets the server exit now.
+  c->Post("/v1/jobs/" + id + "/cancel");
+  EXPECT_EQ(server.wait(seconds(30)), 0) << server.log();
+}
+
+}  // namespace
+}  // namespace specula::test

@@ -1,0 +1,116 @@
+// Running the server: configuration errors, the healthcheck subcommand, metrics, the access log,
+// the OpenAPI document, CORS, and a clean exit on SIGTERM.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "server/api_helpers.h"
+#include "server/server_process.h"
+
+namespace specula::test {
+namespace {
+
+using nlohmann::json;
+
+TEST(ServerOperations, BadSettingsAreAStartupErrorWithExitCode2) {
+  const CommandResult flag = runSpecula({"serve", "--workers", "0"});
+  EXPECT_EQ(flag.code, 2);
+  EXPECT_NE(flag.output.find("--workers must be an integer in [1, 256], got \"0\""), std::string::npos) << flag.output;
+  const CommandResult env = runSpecula({"serve"}, {{"SPECULA_PORT", "http"}});
+  EXPECT_EQ(env.code, 2);
+  EXPECT_NE(env.output.find("SPECULA_PORT must be an integer"), std::string::npos) << env.output;
+  const CommandResult time = runSpecula({"serve", "--job-time-limit", "-3"});
+  EXPECT_EQ(time.code, 2);
+  EXPECT_NE(time.output.find("--job-time-limit"), std::string::npos) << time.output;
+  const CommandResult unknown = runSpecula({"serve", "--wrokers", "2"});
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.output.find("unknown option --wrokers"), std::string::npos) << unknown.output;
+  const CommandResult assets = runSpecula({"serve", "--assets-dir", "/no/such/dir"});
+  EXPECT_EQ(assets.code, 2);
+  const CommandResult help = runSpecula({"serve", "--help"});
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.output.find("SPECULA_MAX_PIXELS"), std::string::npos);
+}
+
+TEST(ServerOperations, HealthcheckSubcommandAndCleanStop) {
+  ServerProcess server;
+  const CommandResult ok = runSpecula({"healthcheck", "--port", std::to_string(server.port())});
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  const CommandResult viaEnv = runSpecula({"healthcheck"}, {{"SPECULA_PORT", std::to_string(server.port())}});
+  EXPECT_EQ(viaEnv.code, 0) << viaEnv.output;
+  const int port = server.port();
+  EXPECT_EQ(server.stop(), 0) << server.log();
+  EXPECT_NE(server.log().find("stopped"), std::string::npos);
+  const CommandResult down = runSpecula({"healthcheck", "--port", std::to_string(port), "--timeout", "2"});
+  EXPECT_EQ(down.code, 1) << down.output;
+}
+
+TEST(ServerOperations, MetricsCountJobsRaysAndRequestsByRoute) {
+  ServerProcess server;
+  auto c = server.client();
+  const std::string id = postJob(*c, backgroundScene(8, 8))["id"];
+  waitForState(*c, id, "succeeded");
+  c->Get("/v1/jobs/" + id);
+  c->Get("/v1/jobs/0123456789abcdef0123456789abcdef");
+  const auto res = c->Get("/metrics");
+  ASSERT_EQ(res->status, 200);
+  EXPECT_EQ(res->get_header_value("Content-Type").rfind("text/plain; version=0.0.4", 0), 0u);
+  const std::string m = res->body;
+  EXPECT_NE(m.find("specula_jobs{state=\"succeeded\"} 1\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("specula_jobs{state=\"running\"} 0\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("specula_queue_depth 0\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("specula_http_requests_total{route=\"/v1/jobs\",status=\"202\"} 1\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("specula_http_requests_total{route=\"/v1/jobs/{id}\",status=\"404\"} 1\n"), std::string::npos) << m;
+  std::smatch rays;
+  ASSERT_TRUE(std::regex_search(m, rays, std::regex("specula_rays_traced_total (\\d+)"))) << m;
+  EXPECT_EQ(std::stoll(rays[1]), 64);  // one camera ray per pixel, all missing
+  EXPECT_NE(m.find("# TYPE specula_render_seconds_total counter"), std::string::npos);
+}
+
+TEST(ServerOperations, AccessLogHasOneStructuredLinePerRequest) {
+  ServerProcess server;
+  auto c = server.client();
+  c->Get("/v1/jobs/0123456789abcdef0123456789abcdef");
+  c->Get("/healthz");
+  server.stop();
+  const std::string log = server.log();
+  EXPECT_TRUE(std::regex_search(log, std::regex("access method=GET path=/v1/jobs/0123456789abcdef0123456789abcdef "
+                                                "route=/v1/jobs/\\{id\\} status=404 bytes=\\d+ ms=[0-9.]+")))
+      << log;
+  EXPECT_TRUE(std::regex_search(log, std::regex("access method=GET path=/healthz route=/healthz status=200"))) << log;
+}
+
+TEST(ServerOperations, ServesItsOpenApiDocument) {
+  ServerProcess server;
+  auto c = server.client();
+  const auto res = c->Get("/v1/openapi.yaml");
+  ASSERT_EQ(res->status, 200);
+  std::ifstream in(std::string(SPECULA_SOURCE_DIR) + "/api/openapi.yaml");
+  std::stringstream file;
+  file << in.rdbuf();
+  EXPECT_EQ(res->body, file.str());  // one source: the file in the repository
+  for (const char* path : {"/v1/jobs:", "/v1/jobs/{id}:", "/v1/jobs/{id}/cancel:", "/v1/jobs/{id}/image:",
+                           "/v1/jobs/{id}/events:", "/v1/render:", "/healthz:", "/readyz:", "/metrics:", "JobStatus:",
+                           "Problem:"})
+    EXPECT_NE(res->body.find(path), std::string::npos) << path;
+}
+
+TEST(ServerOperations, CorsHeadersWhenConfigured) {
+  ServerProcess server({{"--cors-origin", "https://app.example"}});
+  auto c = server.client();
+  const auto pre = c->Options("/v1/jobs", {{"Origin", "https://app.example"}, {"Access-Control-Request-Method", "POST"}});
+  ASSERT_TRUE(pre);
+  EXPECT_EQ(pre->status, 204);
+  EXPECT_EQ(pre->get_header_value("Access-Control-Allow-Origin"), "https://app.example");
+  EXPECT_NE(pre->get_header_value("Access-Control-Allow-Headers").find("Authorization"), std::string::npos);
+  const auto get = c->Get("/v1/jobs", {{"Origin", "https://app.example"}});
+  EXPECT_EQ(get->get_header_value("Access-Control-Allow-Origin"), "https://app.example");
+
+  ServerProcess plain;
+  EXPECT_FALSE(plain.client()->Get("/v1/jobs")->has_header("Access-Control-Allow-Origin"));
+}
+
+}  // namespace
+}  // namespace specula::test
