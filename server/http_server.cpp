@@ -127,6 +127,9 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
 
   svr.set_payload_max_length(config.maxBodyBytes);
   svr.set_keep_alive_max_count(100);
+  // httplib 0.11 notices a stop only between requests: an idle keep-alive connection holds the
+  // exit back by up to this long.
+  svr.set_keep_alive_timeout(2);
   const int threads = config.httpThreads;
   svr.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
 }

@@ -22,3 +22,4 @@ specula_test_folder(server_tests server)
 # End to end: a real `specula serve` on loopback, talked to with httplib's client.
 target_link_libraries(server_tests PRIVATE PkgConfig::HTTPLIB)
 add_dependencies(server_tests specula)
+add_subdirectory(bench)

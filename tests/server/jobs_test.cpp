@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
 #include <regex>
 #include <thread>
 
@@ -42,6 +43,29 @@ TEST(ServerJobs, SubmitPollAndFetchThePng) {
   EXPECT_EQ(srgb8(0.5), 188);
   for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(pixel8(img, 7, 9, ch), 188);
   EXPECT_EQ(done["result"]["image_bytes"], image->body.size());
+  // The stored image is PNG: asking for EXR only is 406, not a silent PNG.
+  EXPECT_EQ(c->Get("/v1/jobs/" + id + "/image", {{"Accept", "image/x-exr"}})->status, 406);
+  EXPECT_EQ(c->Get("/v1/jobs/" + id + "/image", {{"Accept", "image/*"}})->status, 200);
+}
+
+TEST(ServerJobs, SceneFilesResolveAgainstTheAssetsDirOnly) {
+  std::ifstream in(std::string(SPECULA_SOURCE_DIR) + "/scenes/meshes.json");
+  json scene = json::parse(in);
+  scene["image"] = {{"width", 32}, {"height", 24}};
+  scene["render"]["spp"] = 1;
+  ServerProcess withAssets({{"--assets-dir", std::string(SPECULA_SOURCE_DIR) + "/scenes"}});
+  const auto ok = withAssets.client()->Post("/v1/render", scene.dump(), "application/json");
+  ASSERT_TRUE(ok);
+  ASSERT_EQ(ok->status, 200) << ok->body;
+  EXPECT_EQ(decodeBody(ok->body).width, 32);
+
+  ServerProcess without;  // its working folder has no scenes/: no file may be referenced
+  const auto refused = without.client()->Post("/v1/render", scene.dump(), "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 400);
+  const json p = json::parse(refused->body);
+  EXPECT_EQ(p["type"], "https://specula.dev/problems/invalid-scene");
+  EXPECT_EQ(p["pointer"].get<std::string>().rfind("/objects/", 0), 0u) << p.dump();
 }
 
 TEST(ServerJobs, SyncRenderAnswersWithTheImageInTheAcceptedFormat) {

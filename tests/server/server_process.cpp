@@ -48,6 +48,9 @@ pid_t spawn(const std::vector<std::string>& args, const std::map<std::string, st
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  // A folder of its own: the server's defaults (./scenes as the assets dir) must not depend on
+  // where the tests happen to run.
+  posix_spawn_file_actions_addchdir_np(&actions, logFile.parent_path().c_str());
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, SPECULA_BINARY, &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);

@@ -5,7 +5,6 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -466,24 +465,3 @@ TEST(ImageIoTest, GarbageFileThrowsNamingIt) {
   EXPECT_THROW(decodeImageFile(t.string()), std::runtime_error);
 }
 
-TEST(ImageIoTest, PngEncodeTime1024x768) {
-  FloatImage img(1024, 768);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> noise(0.0f, 0.05f);
-  for (int y = 0; y < 768; ++y)
-    for (int x = 0; x < 1024; ++x)
-      img.set(x, y, {float(x) / 1024.0f + noise(rng), float(y) / 768.0f + noise(rng),
-                     0.5f + 0.5f * std::sin(float(x + y) * 0.05f)});
-  std::vector<unsigned char> bytes;
-  double best = 1e9;
-  for (int i = 0; i < 3; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    bytes = encodeImage(img, ImageFormat::Png, 1.0f, Tonemap::Exposure);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    best = std::min(best, ms);
-  }
-  std::printf("[ PNG 1024x768 encode: %.1f ms, %zu bytes ]\n", best, bytes.size());
-  EXPECT_LT(best, 2000.0);  // generous: the machine is shared
-  EXPECT_EQ(decodeImageMemory(bytes).width, 1024);
-}
