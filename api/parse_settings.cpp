@@ -53,6 +53,10 @@ void parseRenderSettings(LoadContext& ctx, const JsonNode& node) {
   if (auto n = r.get("light_samples"))
     if (auto v = readInteger(*n, 1, std::min<long long>(limits.maxLightSamples, INT_MAX), kLimit))
       render.lightSamples = int(*v);
+  if (auto n = r.get("light_sampling"))  // Specula's addition to the contract
+    if (auto v = readEnum<LightSampling>(*n, {{"solid_angle", LightSampling::SolidAngle},
+                                              {"area", LightSampling::Area}}))
+      render.lightSampling = *v;
   if (auto n = r.get("max_depth"))
     if (auto v = readInteger(*n, 0, limits.maxDepth, kLimit)) render.maxDepth = int(*v);
   if (auto n = r.get("min_weight"))

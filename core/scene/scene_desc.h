@@ -22,11 +22,15 @@ struct ImageSettings {
 };
 
 enum class SamplerType { Random, Stratified, Sobol };
+// How rectangular area lights are sampled: uniformly in solid angle (Urena et al. 2013; falls back
+// to area sampling for parallelograms and tiny or huge solid angles) or uniformly in area.
+enum class LightSampling { SolidAngle, Area };
 
 struct RenderSettings {
   int spp = 16;
   SamplerType sampler = SamplerType::Stratified;
   int lightSamples = 1;
+  LightSampling lightSampling = LightSampling::SolidAngle;  // an addition to the contract
   int maxDepth = 8;
   float minWeight = 0.001f;
   uint64_t seed = 0;

@@ -4,6 +4,7 @@
 
 #include "core/shading/blinn_phong.h"
 #include "core/shading/fresnel.h"
+#include "core/shading/rectangle_light_sampler.h"
 #include "core/shading/shading_normal.h"
 
 namespace specula {
@@ -122,21 +123,18 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
   const uint32_t count = uint32_t(scene_.settings().lightSamples);
   for (int li = 0; li < int(areas.size()); ++li) {
     const AreaLight& light = areas[li];
-    const Rectangle& shape = light.shape;
+    const RectangleLightSampler lightSampler(light.shape, light.twoSided, p, scene_.settings().lightSampling);
+    if (!lightSampler.lit()) continue;
     Color acc(0.0f);
     for (uint32_t j = 0; j < count; ++j) {
-      const Vec2 u = sampler.get2D(lightDimension(li, pathId), j, count);
-      const Vec3 y = shape.pointAt(u.x, u.y);
-      const Vec3 toLight = y - p;
-      const float d2 = lengthSquared(toLight);
-      if (!(d2 > 0.0f)) continue;
-      const Vec3 wi = toLight / std::sqrt(d2);
-      float cosL = -dot(wi, shape.normal());
-      if (light.twoSided) cosL = std::fabs(cosL);
+      Vec3 y;
+      float w;
+      if (!lightSampler.sample(sampler.get2D(lightDimension(li, pathId), j, count), y, w)) continue;
+      const Vec3 wi = safeNormalize(y - p, Vec3(0.0f));
       const float cosS = dot(sh.nsF, wi);
-      if (cosL <= 0.0f || cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
+      if (cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
       const float v = visibilityTo(sh, y, stats);
-      if (v > 0.0f) acc += brdf(wi) * light.radiance * (cosS * cosL / d2 * shape.area() * v);
+      if (v > 0.0f) acc += brdf(wi) * light.radiance * (cosS * w * v);
     }
     sum += acc / float(count);
   }

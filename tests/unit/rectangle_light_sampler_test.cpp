@@ -1,0 +1,140 @@
+// Area-light sampling against closed forms: the spherical rectangle's solid angle (Van Oosterom
+// and Strackee), uniformity of the samples in solid angle (each sub-rectangle receives its share
+// Omega_cell / Omega), and both strategies converging to Lambert's polygon irradiance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/shading/rectangle_light_sampler.h"
+
+namespace specula {
+namespace {
+
+using V = std::array<double, 3>;
+V sub(Vec3 a, Vec3 b) { return {double(a.x) - b.x, double(a.y) - b.y, double(a.z) - b.z}; }
+double dotd(const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double lend(const V& a) { return std::sqrt(dotd(a, a)); }
+V crossd(const V& a, const V& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+
+// Solid angle of triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983).
+double triangleSolidAngle(const V& a, const V& b, const V& c) {
+  const double num = std::fabs(dotd(a, crossd(b, c)));
+  const double la = lend(a), lb = lend(b), lc = lend(c);
+  const double den = la * lb * lc + dotd(a, b) * lc + dotd(a, c) * lb + dotd(b, c) * la;
+  double omega = 2.0 * std::atan2(num, den);
+  return omega < 0 ? omega + 2 * M_PI : omega;
+}
+
+double rectSolidAngle(Vec3 corner, Vec3 eu, Vec3 ev, Vec3 x) {
+  const V a = sub(corner, x), b = sub(corner + eu, x), c = sub(corner + eu + ev, x), d = sub(corner + ev, x);
+  return triangleSolidAngle(a, b, c) + triangleSolidAngle(a, c, d);
+}
+
+// Irradiance from a one-sided polygon (Lambert), receiver normal n.
+double lambertIrradiance(const std::vector<Vec3>& poly, Vec3 x, Vec3 n) {
+  double sum = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const V a = sub(poly[i], x), b = sub(poly[(i + 1) % poly.size()], x);
+    const V c = crossd(a, b);
+    sum += std::atan2(lend(c), dotd(a, b)) * (n.x * c[0] + n.y * c[1] + n.z * c[2]) / lend(c);
+  }
+  return 0.5 * std::fabs(sum);
+}
+
+// A 2 x 1 light at height 3; edge_u x edge_v = (0, -2, 0): it emits downwards.
+const Rectangle kLight({-1.0f, 3.0f, -0.5f}, {2.0f, 0, 0}, {0, 0, 1.0f});
+
+TEST(RectangleLightSamplerTest, SolidAngleMatchesTheClosedForm) {
+  ASSERT_LT(kLight.normal().y, 0.0f);  // edge_u x edge_v points down: emits towards y < 3
+  for (Vec3 x : {Vec3(0, 0, 0), Vec3(0.9f, 2.5f, 0.3f), Vec3(-3, -1, 4), Vec3(0.2f, 2.99f, 0.0f)}) {
+    const RectangleLightSampler s(kLight, false, x, LightSampling::SolidAngle);
+    ASSERT_TRUE(s.lit());
+    ASSERT_TRUE(s.usesSolidAngle());
+    const double ref = rectSolidAngle(kLight.corner(), kLight.edgeU(), kLight.edgeV(), x);
+    EXPECT_NEAR(s.solidAngle(), ref, 1e-9 * std::max(1.0, ref)) << x.x << "," << x.y << "," << x.z;
+  }
+}
+
+TEST(RectangleLightSamplerTest, SamplesAreUniformInSolidAngle) {
+  const Vec3 x(0.7f, 1.2f, -0.2f);
+  const RectangleLightSampler s(kLight, false, x, LightSampling::SolidAngle);
+  const double omega = s.solidAngle();
+  constexpr int G = 4, N = 200000;
+  std::vector<int> counts(G * G, 0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> U(0.0f, 0.99999994f);
+  for (int i = 0; i < N; ++i) {
+    Vec3 y;
+    float w;
+    ASSERT_TRUE(s.sample({U(rng), U(rng)}, y, w));
+    EXPECT_FLOAT_EQ(w, float(omega));
+    const float a = (y.x - kLight.corner().x) / 2.0f, b = (y.z - kLight.corner().z) / 1.0f;
+    ASSERT_NEAR(y.y, 3.0f, 1e-5f);
+    ASSERT_GE(a, -1e-5f);
+    ASSERT_LE(a, 1 + 1e-5f);
+    ASSERT_GE(b, -1e-5f);
+    ASSERT_LE(b, 1 + 1e-5f);
+    counts[std::min(G - 1, int(a * G)) + G * std::min(G - 1, int(b * G))]++;
+  }
+  // pdf = 1/Omega: every cell gets Omega_cell / Omega of the samples (and the pdf integrates to 1).
+  double total = 0;
+  for (int j = 0; j < G; ++j)
+    for (int i = 0; i < G; ++i) {
+      const Vec3 c = kLight.corner() + kLight.edgeU() * (float(i) / G) + kLight.edgeV() * (float(j) / G);
+      const double share = rectSolidAngle(c, kLight.edgeU() / float(G), kLight.edgeV() / float(G), x) / omega;
+      total += share;
+      const double got = double(counts[i + G * j]) / N;
+      EXPECT_NEAR(got, share, 5 * std::sqrt(share / N)) << i << "," << j;
+    }
+  EXPECT_NEAR(total, 1.0, 1e-9);
+}
+
+double estimateIrradiance(LightSampling strategy, Vec3 x, int n, uint32_t seed) {
+  const RectangleLightSampler s(kLight, false, x, strategy);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> U(0.0f, 0.99999994f);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    Vec3 y;
+    float w;
+    if (!s.sample({U(rng), U(rng)}, y, w)) continue;
+    const Vec3 wi = normalize(y - x);
+    sum += std::max(0.0f, wi.y) * w;  // receiver normal +y, L = 1
+  }
+  return sum / n;
+}
+
+TEST(RectangleLightSamplerTest, BothStrategiesConvergeToLambertAndSolidAngleHasLessVariance) {
+  const Vec3 x(0.4f, 2.0f, 0.1f);  // close to the light: area sampling's 1/d^2 varies a lot
+  const std::vector<Vec3> poly = {kLight.corner(), kLight.corner() + kLight.edgeU(),
+                                  kLight.corner() + kLight.edgeU() + kLight.edgeV(), kLight.corner() + kLight.edgeV()};
+  const double ref = lambertIrradiance(poly, x, {0, 1, 0});
+  EXPECT_NEAR(estimateIrradiance(LightSampling::SolidAngle, x, 400000, 1), ref, 2e-3 * ref);
+  EXPECT_NEAR(estimateIrradiance(LightSampling::Area, x, 400000, 2), ref, 5e-3 * ref);
+  double seSolid = 0, seArea = 0;
+  for (uint32_t t = 0; t < 200; ++t) {
+    seSolid += std::pow(estimateIrradiance(LightSampling::SolidAngle, x, 16, 100 + t) - ref, 2);
+    seArea += std::pow(estimateIrradiance(LightSampling::Area, x, 16, 900 + t) - ref, 2);
+  }
+  EXPECT_LT(seSolid, seArea / 4);
+}
+
+TEST(RectangleLightSamplerTest, FallbacksAndSides) {
+  // Behind a one-sided light: nothing; two-sided: lit.
+  EXPECT_FALSE(RectangleLightSampler(kLight, false, {0, 5, 0}, LightSampling::SolidAngle).lit());
+  EXPECT_TRUE(RectangleLightSampler(kLight, true, {0, 5, 0}, LightSampling::SolidAngle).lit());
+  // In the light's plane: no light either way.
+  EXPECT_FALSE(RectangleLightSampler(kLight, true, {5, 3, 0}, LightSampling::SolidAngle).lit());
+  // Far away (tiny solid angle) and non-rectangular parallelograms: area sampling.
+  EXPECT_FALSE(RectangleLightSampler(kLight, false, {0, -200, 0}, LightSampling::SolidAngle).usesSolidAngle());
+  const Rectangle skew({-1, 3, -0.5f}, {2, 0, 0}, {0.5f, 0, 1});
+  EXPECT_FALSE(RectangleLightSampler(skew, false, {0, 0, 0}, LightSampling::SolidAngle).usesSolidAngle());
+  EXPECT_FALSE(RectangleLightSampler(kLight, false, {0, 0, 0}, LightSampling::Area).usesSolidAngle());
+  // A zero-area light is never lit and never produces a NaN weight.
+  const Rectangle zero({0, 3, 0}, {1, 0, 0}, {2, 0, 0});
+  EXPECT_FALSE(RectangleLightSampler(zero, true, {0, 0, 0}, LightSampling::SolidAngle).lit());
+}
+
+}  // namespace
+}  // namespace specula
