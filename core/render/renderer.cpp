@@ -7,6 +7,7 @@
 #include <exception>
 #include <thread>
 
+#include "core/render/error_estimate.h"
 #include "core/render/sampler.h"
 #include "core/shading/integrator.h"
 
@@ -44,6 +45,8 @@ Renderer::Renderer(const PreparedScene& scene, RenderOptions options)
     first += n;
   }
   if (options_.threads <= 0) options_.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  active_.assign(size_t(w) * h, 1);
+  samplesPlanned_ = int64_t(w) * h * scene.settings().spp;
 }
 
 double Renderer::elapsed() const {
@@ -57,33 +60,58 @@ bool Renderer::shouldStop(bool firstPass) const {
   return !firstPass && limit && elapsed() >= *limit;
 }
 
-void Renderer::renderTile(const TileRect& tile, const Pass& pass, std::vector<Color>& sums,
-                          std::vector<float>& lumSq, uint64_t& rays) const {
+void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& buf, uint64_t& rays) const {
   const Integrator integrator(scene_);
   const RenderSettings& rs = scene_.settings();
   const Camera& camera = scene_.camera();
   TraceStats stats;
+  const uint32_t replicates = honestEstimate() && rs.sampler != SamplerType::Random ? 2 : 1;
   const int w = tile.x1 - tile.x0;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x = tile.x0; x < tile.x1; ++x) {
       const uint32_t pixel = uint32_t(y) * uint32_t(film_.width()) + uint32_t(x);
+      const size_t i = size_t(y - tile.y0) * w + (x - tile.x0);
+      if (!active_[pixel]) {
+        buf.samples[i] = 0;
+        continue;
+      }
       Color sum(0.0f);
-      float sq = 0.0f;
+      float odd = 0.0f;
       for (uint32_t s = pass.first; s < pass.first + pass.count; ++s) {
-        const PixelSampler sampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp));
+        const PixelSampler sampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
         // One sample per pixel is the pixel centre (no anti-aliasing, as the seed's figure 3a).
         const Vec2 j = rs.spp == 1 ? Vec2(0.5f, 0.5f) : sampler.pixel2D();
         const Color c = integrator.radiance(camera.generate(float(x) + j.x, float(y) + j.y), sampler, stats);
         sum += c;
-        const float l = luminance(c);
-        sq += l * l;
+        if (s & 1u) odd += luminance(c);
       }
-      const size_t i = size_t(y - tile.y0) * w + (x - tile.x0);
-      sums[i] = sum;
-      lumSq[i] = sq;
+      buf.sums[i] = sum;
+      buf.lumOdd[i] = odd;
+      buf.samples[i] = pass.count;
     }
   }
   rays = stats.rays;
+}
+
+bool Renderer::tileActive(const TileRect& tile) const {
+  for (int y = tile.y0; y < tile.y1; ++y)
+    for (int x = tile.x0; x < tile.x1; ++x)
+      if (active_[size_t(y) * film_.width() + x]) return true;
+  return false;
+}
+
+bool Renderer::afterPass(uint32_t samplesSoFar) {
+  const FilmMoments m = film_.moments();
+  const RenderSettings& rs = scene_.settings();
+  if (honestEstimate()) estimatedRelError_ = estimateImageError(m).relativeRmse;
+  if (!rs.targetError) return true;
+  // Adaptive: a floor of samples before any pixel is judged, and near-black pixels are judged
+  // against a tenth of the image's mean luminance.
+  const uint32_t minSamples = std::min<uint32_t>(uint32_t(rs.spp), 16u);
+  if (samplesSoFar < minSamples) return true;
+  const size_t remaining = markConverged(m, film_.width(), film_.height(), *rs.targetError, minSamples, 0.1, active_);
+  samplesPlanned_ = samplesDone_.load() + int64_t(remaining) * (rs.spp - int64_t(samplesSoFar));
+  return remaining > 0;
 }
 
 void Renderer::report(int64_t samples, uint64_t rays) {
@@ -95,7 +123,8 @@ void Renderer::report(int64_t samples, uint64_t rays) {
   p.tilesDone = tiles;
   p.tilesTotal = int64_t(tiles_.size() * passes_.size());
   p.samplesDone = done;
-  p.samplesPlanned = int64_t(film_.width()) * film_.height() * scene_.settings().spp;
+  p.samplesPlanned = samplesPlanned_.load();
+  p.estimatedRelError = estimatedRelError_.load();
   p.rays = totalRays;
   p.elapsedS = elapsed();
   std::lock_guard<std::mutex> lock(progressMutex_);
@@ -113,8 +142,7 @@ RenderStats Renderer::run() {
     auto work = [&] {
       enableFlushToZero();
       const size_t maxArea = size_t(options_.tileSize) * options_.tileSize;
-      std::vector<Color> sums(maxArea);
-      std::vector<float> lumSq(maxArea);
+      TileBuffers buffers{std::vector<Color>(maxArea), std::vector<float>(maxArea), std::vector<uint32_t>(maxArea)};
       while (!stopped_.load(std::memory_order_relaxed)) {
         const size_t t = next.fetch_add(1);
         if (t >= tiles_.size()) break;
@@ -122,10 +150,13 @@ RenderStats Renderer::run() {
           stopped_ = true;
           break;
         }
+        if (!tileActive(tiles_[t])) continue;
         uint64_t rays = 0;
-        renderTile(tiles_[t], pass, sums, lumSq, rays);
-        film_.addTile(tiles_[t], sums.data(), lumSq.data(), pass.count);
-        report(int64_t(tiles_[t].area()) * pass.count, rays);
+        renderTile(tiles_[t], pass, buffers, rays);
+        film_.addTile(tiles_[t], buffers.sums.data(), buffers.lumOdd.data(), buffers.samples.data());
+        int64_t samples = 0;
+        for (int k = 0; k < tiles_[t].area(); ++k) samples += buffers.samples[k];
+        report(samples, rays);
       }
     };
     auto worker = [&] {
@@ -142,10 +173,13 @@ RenderStats Renderer::run() {
     worker();
     for (auto& th : threads) th.join();
     if (failure) std::rethrow_exception(failure);
+    if (!stopped_ && !afterPass(pass.first + pass.count)) break;  // every pixel converged
   }
+  if (stopped_ && honestEstimate()) estimatedRelError_ = estimateImageError(film_.moments()).relativeRmse;
   stats.seconds = elapsed();
   stats.rays = rays_.load();
   stats.samples = samplesDone_.load();
+  stats.estimatedRelError = estimatedRelError_.load();
   if (options_.cancel && options_.cancel->load()) stats.status = RenderStatus::Canceled;
   else if (stopped_) stats.status = RenderStatus::TimeLimit;
   return stats;

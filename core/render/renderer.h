@@ -1,7 +1,9 @@
 #pragma once
 // Renders a prepared scene: tiles in parallel on `threads` threads, in passes of growing sample
 // counts (so a preview or a time-limited render covers the whole image), with progress
-// callbacks, cancellation (stops within one tile's work) and the scene's time limit.
+// callbacks, cancellation (stops within one tile's work) and the scene's time limit. With
+// render.target_error, pixels whose estimated relative error is below the target stop sampling
+// after each pass (adaptive sampling); spp is then the most a pixel may take.
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -20,6 +22,7 @@ struct RenderProgress {
   int64_t samplesDone = 0, samplesPlanned = 0;  // pixel samples
   uint64_t rays = 0;
   double elapsedS = 0;
+  double estimatedRelError = -1;  // relative RMSE estimate so far; -1: unknown (see Renderer::honestEstimate)
 };
 
 enum class RenderStatus { Completed, TimeLimit, Canceled };
@@ -29,6 +32,7 @@ struct RenderStats {
   double seconds = 0;
   uint64_t rays = 0;
   int64_t samples = 0;
+  double estimatedRelError = -1;  // see error_estimate.h
 };
 
 struct RenderOptions {
@@ -46,8 +50,20 @@ class Renderer {
 
  private:
   struct Pass { uint32_t first, count; };
-  void renderTile(const TileRect& tile, const Pass& pass, std::vector<Color>& sums, std::vector<float>& lumSq,
-                  uint64_t& rays) const;
+  struct TileBuffers {
+    std::vector<Color> sums;
+    std::vector<float> lumOdd;
+    std::vector<uint32_t> samples;
+  };
+  void renderTile(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
+  bool tileActive(const TileRect& tile) const;
+  // After a pass: the error estimate and, when adaptive, which pixels go on. False: all converged.
+  bool afterPass(uint32_t samplesSoFar);
+  // The error estimate is honest for independent samples: the random sampler, or two independent
+  // replicates of a stratified one, which adaptive renders use (see error_estimate.h).
+  bool honestEstimate() const {
+    return scene_.settings().targetError.has_value() || scene_.settings().sampler == SamplerType::Random;
+  }
   bool shouldStop(bool firstPass) const;
   void report(int64_t samples, uint64_t rays);
   double elapsed() const;
@@ -60,6 +76,9 @@ class Renderer {
   std::atomic<int64_t> tilesDone_{0}, samplesDone_{0};
   std::atomic<uint64_t> rays_{0};
   std::atomic<bool> stopped_{false};
+  std::vector<uint8_t> active_;  // per pixel; changed only between passes
+  std::atomic<int64_t> samplesPlanned_{0};
+  std::atomic<double> estimatedRelError_{-1};
   std::mutex progressMutex_;
   std::chrono::steady_clock::time_point start_;
 };

@@ -6,8 +6,8 @@
 
 namespace specula {
 
-uint32_t PixelSampler::pattern(uint64_t key) const {
-  return uint32_t(hashKey(seed_, pixel_, 0x5eedULL, key) >> 32);
+uint32_t PixelSampler::pattern(uint64_t key, uint32_t replicate) const {
+  return uint32_t(hashKey(seed_, pixel_, 0x5eedULL + replicate, key) >> 32);
 }
 
 Vec2 PixelSampler::pixel2D() const { return get2D(kPixelDimension, 0, 1); }
@@ -17,15 +17,19 @@ Vec2 PixelSampler::get2D(uint64_t key, uint32_t j, uint32_t count) const {
     const uint64_t base = hashKey(seed_, pixel_, uint64_t(sample_) * count + j, key);
     return {toUnitFloat(base), toUnitFloat(mix64(base))};
   }
-  if (type_ == SamplerType::Sobol) return sobolSample(sample_ * count + j, pattern(key));
-  // Stratified: one jittered pattern per (pixel, key) spread over all spp x count samples of
-  // the pixel.
-  const uint64_t total = uint64_t(spp_) * count;
+  // With two replicates, even and odd camera samples come from two independent patterns, each
+  // stratified on its own: the two half estimates are then independent.
+  const uint32_t replicate = replicates_ == 2 ? (sample_ & 1u) : 0u;
+  const uint32_t sample = replicates_ == 2 ? (sample_ >> 1) : sample_;
+  const uint32_t perReplicate = replicates_ == 2 ? (spp_ + 1) / 2 : spp_;
+  if (type_ == SamplerType::Sobol) return sobolSample(sample * count + j, pattern(key, replicate));
+  // Stratified: one jittered pattern per (pixel, key) spread over all the pixel's samples.
+  const uint64_t total = uint64_t(perReplicate) * count;
   if (total > 0xffffffffULL) {
     const uint64_t base = hashKey(seed_, pixel_, uint64_t(sample_) * count + j, key);
     return {toUnitFloat(base), toUnitFloat(mix64(base))};
   }
-  return jitteredSample(sample_ * count + j, uint32_t(total), pattern(key));
+  return jitteredSample(sample * count + j, uint32_t(total), pattern(key, replicate));
 }
 
 }  // namespace specula

@@ -1,0 +1,68 @@
+#include "core/render/error_estimate.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace specula {
+namespace {
+
+// Window of the per-pixel error estimate: 5x5 pixels give ~25 degrees of freedom, so a pixel
+// rarely stops early on a lucky estimate (its 5th percentile is 0.76x the true error, against
+// 0.61x for 3x3).
+constexpr int kRadius = 2;
+
+}  // namespace
+
+ImageErrorEstimate estimateImageError(const FilmMoments& m) {
+  ImageErrorEstimate e;
+  double sumMean = 0, sumErr2 = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < m.mean.size(); ++i) {
+    if (m.count[i] < 2) return e;
+    sumMean += m.mean[i];
+    sumErr2 += 0.25 * double(m.halfDiff[i]) * double(m.halfDiff[i]);
+    ++n;
+  }
+  if (n == 0) return e;
+  e.meanLuminance = sumMean / double(n);
+  e.relativeRmse = e.meanLuminance > 0 ? std::sqrt(sumErr2 / double(n)) / e.meanLuminance : 0.0;
+  return e;
+}
+
+size_t markConverged(const FilmMoments& m, int width, int height, double target, uint32_t minSamples,
+                     double darkFraction, std::vector<uint8_t>& active) {
+  double sumMean = 0;
+  for (float v : m.mean) sumMean += v;
+  const double floorL = darkFraction * sumMean / double(std::max<size_t>(1, m.mean.size()));
+  size_t remaining = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const size_t i = size_t(y) * width + x;
+      if (!active[i]) continue;
+      if (m.count[i] < std::max(2u, minSamples)) {
+        ++remaining;
+        continue;
+      }
+      double err2 = 0;
+      int k = 0;
+      for (int dy = -kRadius; dy <= kRadius; ++dy)
+        for (int dx = -kRadius; dx <= kRadius; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+          const size_t j = size_t(yy) * width + xx;
+          if (m.count[j] < 2) continue;
+          err2 += 0.25 * double(m.halfDiff[j]) * double(m.halfDiff[j]);
+          ++k;
+        }
+      const double rel = std::sqrt(err2 / std::max(1, k)) / std::max(double(m.mean[i]), std::max(floorL, 1e-12));
+      if (rel < target) {
+        active[i] = 0;
+      } else {
+        ++remaining;
+      }
+    }
+  }
+  return remaining;
+}
+
+}  // namespace specula

@@ -1,0 +1,30 @@
+#pragma once
+// Error estimates from the film's even/odd halves. When the even and the odd samples of a pixel
+// are independent estimates A and B of its value (random sampling, or two independent stratified
+// replicates, see PixelSampler), the full mean is (A + B) / 2 and (A - B)^2 / 4 is an unbiased
+// estimate of its squared error. (Halves of ONE stratified pattern are not independent: measured
+// here, that overestimates the error 2-3x.)
+#include <cstdint>
+#include <vector>
+
+#include "core/render/film.h"
+
+namespace specula {
+
+struct ImageErrorEstimate {
+  double relativeRmse = -1;  // sqrt(mean e_i^2) / mean luminance; -1 before 2 samples per pixel
+  double meanLuminance = 0;
+};
+
+ImageErrorEstimate estimateImageError(const FilmMoments& m);
+
+// Adaptive sampling decision: marks pixels whose estimated relative standard error is below
+// `target` as converged (active[i] = 0). The per-pixel error is the 5x5 average of (A - B)^2 / 4
+// (one degree of freedom per pixel is too noisy alone); the relative error divides by
+// max(L, darkFraction x mean L), so black and near-black pixels need an absolute error instead of
+// an impossible relative one. Only pixels with at least minSamples are judged. Returns the number
+// of pixels still active.
+size_t markConverged(const FilmMoments& m, int width, int height, double target, uint32_t minSamples,
+                     double darkFraction, std::vector<uint8_t>& active);
+
+}  // namespace specula

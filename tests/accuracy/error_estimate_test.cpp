@@ -1,0 +1,118 @@
+// The renderer's own error estimate is honest: on a soft-shadow scene its relative RMSE estimate
+// is within a factor of 1.5 of the true relative RMSE against a high-spp reference, for random
+// sampling and for adaptive renders with every sampler; adaptive sampling reaches its target
+// with fewer samples.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/render/renderer.h"
+#include "support/scene_builders.h"
+
+namespace specula {
+namespace {
+
+SceneDesc softShadowScene() {
+  SceneDesc s = test::baseScene(48, 36);
+  s.camera.position = {0, 2.5f, 6};
+  s.camera.lookAt = {0, 0.7f, 0};
+  s.camera.up = {0, 1, 0};
+  s.camera.fovDeg = 45;
+  const int floor = test::addMaterial(s, test::diffuse(0.7f));
+  test::addPlane(s, {0, 0, 0}, {0, 1, 0}, floor);
+  test::addSphere(s, {-1.1f, 0.8f, 0}, 0.8f, test::addMaterial(s, test::diffuse(0.5f)));
+  test::addSphere(s, {1.1f, 0.8f, 0.3f}, 0.8f, test::addMaterial(s, test::diffuse(0.3f)));
+  AreaLightDesc a;
+  a.corner = {-1.5f, 3.5f, -1};
+  a.edgeU = {3, 0, 0};
+  a.edgeV = {0, 0, 2};
+  a.radiance = Color(4.0f);
+  a.visible = false;
+  s.lights.push_back(a);
+  return s;
+}
+
+struct Rendered {
+  FloatImage image;
+  RenderStats stats;
+};
+
+Rendered render(const SceneDesc& d) {
+  const PreparedScene scene(d);
+  RenderOptions opt;
+  opt.threads = 2;
+  Renderer r(scene, opt);
+  Rendered out;
+  out.stats = r.run();
+  out.image = r.film().image();
+  return out;
+}
+
+double trueRelativeRmse(const FloatImage& img, const FloatImage& ref) {
+  double se = 0, mean = 0;
+  const size_t n = size_t(img.width) * img.height;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const double a = luminance(img.at(x, y)), b = luminance(ref.at(x, y));
+      se += (a - b) * (a - b);
+      mean += b;
+    }
+  return std::sqrt(se / n) / (mean / n);
+}
+
+const FloatImage& reference() {
+  static const FloatImage ref = [] {
+    SceneDesc d = softShadowScene();
+    d.render.spp = 4096;
+    d.render.sampler = SamplerType::Sobol;
+    d.render.seed = 999;
+    return render(d).image;
+  }();
+  return ref;
+}
+
+TEST(ErrorEstimateTest, RandomSamplingEstimateIsWithinFactorOneAndAHalf) {
+  for (int spp : {4, 16, 64}) {
+    SceneDesc d = softShadowScene();
+    d.render.sampler = SamplerType::Random;
+    d.render.spp = spp;
+    const Rendered r = render(d);
+    const double truth = trueRelativeRmse(r.image, reference());
+    const double est = r.stats.estimatedRelError;
+    EXPECT_GT(est, truth / 1.5) << "spp " << spp << " estimate " << est << " true " << truth;
+    EXPECT_LT(est, truth * 1.5) << "spp " << spp << " estimate " << est << " true " << truth;
+  }
+}
+
+TEST(ErrorEstimateTest, NoEstimateWhereItWouldNotBeHonest) {
+  // Halves of one stratified pattern overestimate 2-3x: a plain stratified render reports none.
+  SceneDesc d = softShadowScene();
+  d.render.spp = 8;
+  EXPECT_EQ(render(d).stats.estimatedRelError, -1.0);
+}
+
+TEST(ErrorEstimateTest, AdaptiveRendersReachTheirTargetWithFewerSamplesAndReportHonestly) {
+  for (SamplerType type : {SamplerType::Random, SamplerType::Stratified, SamplerType::Sobol}) {
+    for (float target : {0.1f, 0.05f, 0.02f}) {
+      SceneDesc d = softShadowScene();
+      d.render.spp = 512;
+      d.render.sampler = type;
+      d.render.targetError = target;
+      const Rendered r = render(d);
+      const double truth = trueRelativeRmse(r.image, reference());
+      const double est = r.stats.estimatedRelError;
+      SCOPED_TRACE("sampler " + std::to_string(int(type)) + " target " + std::to_string(target) + ": estimate " +
+                   std::to_string(est) + " true " + std::to_string(truth) + " samples/pixel " +
+                   std::to_string(double(r.stats.samples) / (48 * 36)));
+      EXPECT_LT(r.stats.samples, int64_t(48) * 36 * 512 / 2) << "adaptive should stop most pixels early";
+      EXPECT_GT(est, truth / 1.5);
+      EXPECT_LT(est, truth * 1.5);
+      // The target is per pixel (relative to max(L, 0.1 mean L)); the image's relative RMSE, which
+      // weights bright and dark pixels differently, lands near it: measured 1.0-1.6x here.
+      EXPECT_LT(truth, 2.0 * target);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace specula
