@@ -44,6 +44,11 @@ class PreparedScene {
   const std::vector<DirectionalLight>& directionalLights() const { return directionalLights_; }
   const std::vector<AreaLight>& areaLights() const { return areaLights_; }
   const SceneFeatures& features() const { return features_; }
+  // For benchmarks: trace as if the scene used every feature (the general shadow-ray walk through
+  // transmissive surfaces, and so on), to measure what skipping unused features saves.
+  void assumeAllFeatures() {
+    features_.transmission = features_.areaLights = features_.textures = features_.normalMaps = true;
+  }
 
  private:
   ImageSettings image_;

@@ -63,7 +63,7 @@ double trueRelativeRmse(const FloatImage& img, const FloatImage& ref) {
 const FloatImage& reference() {
   static const FloatImage ref = [] {
     SceneDesc d = softShadowScene();
-    d.render.spp = 4096;
+    d.render.spp = 2048;  // its error adds < 2% (in quadrature) to the 64 spp errors compared
     d.render.sampler = SamplerType::Sobol;
     d.render.seed = 999;
     return render(d).image;
