@@ -101,9 +101,10 @@ bool Renderer::tileActive(const TileRect& tile) const {
 }
 
 bool Renderer::afterPass(uint32_t samplesSoFar) {
-  const FilmMoments m = film_.moments();
   const RenderSettings& rs = scene_.settings();
-  if (honestEstimate()) estimatedRelError_ = estimateImageError(m).relativeRmse;
+  if (!honestEstimate()) return true;
+  const FilmMoments m = film_.moments();
+  estimatedRelError_ = estimateImageError(m).relativeRmse;
   if (!rs.targetError) return true;
   // Adaptive: a floor of samples before any pixel is judged, and near-black pixels are judged
   // against a tenth of the image's mean luminance.

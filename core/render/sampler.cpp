@@ -6,15 +6,17 @@
 
 namespace specula {
 
+uint64_t PixelSampler::pixelKey(uint64_t seed, uint32_t pixel) { return hashCombine(mix64(seed), pixel); }
+
 uint32_t PixelSampler::pattern(uint64_t key, uint32_t replicate) const {
-  return uint32_t(hashKey(seed_, pixel_, 0x5eedULL + replicate, key) >> 32);
+  return uint32_t(hashCombine(pixelKey_ + replicate, key) >> 32);
 }
 
 Vec2 PixelSampler::pixel2D() const { return get2D(kPixelDimension, 0, 1); }
 
 Vec2 PixelSampler::get2D(uint64_t key, uint32_t j, uint32_t count) const {
   if (type_ == SamplerType::Random) {
-    const uint64_t base = hashKey(seed_, pixel_, uint64_t(sample_) * count + j, key);
+    const uint64_t base = hashCombine(hashCombine(pixelKey_, uint64_t(sample_) * count + j), key);
     return {toUnitFloat(base), toUnitFloat(mix64(base))};
   }
   // With two replicates, even and odd camera samples come from two independent patterns, each
@@ -26,7 +28,7 @@ Vec2 PixelSampler::get2D(uint64_t key, uint32_t j, uint32_t count) const {
   // Stratified: one jittered pattern per (pixel, key) spread over all the pixel's samples.
   const uint64_t total = uint64_t(perReplicate) * count;
   if (total > 0xffffffffULL) {
-    const uint64_t base = hashKey(seed_, pixel_, uint64_t(sample_) * count + j, key);
+    const uint64_t base = hashCombine(hashCombine(pixelKey_, uint64_t(sample_) * count + j), key);
     return {toUnitFloat(base), toUnitFloat(mix64(base))};
   }
   return jitteredSample(sample * count + j, uint32_t(total), pattern(key, replicate));

@@ -15,7 +15,7 @@ class PixelSampler {
   // replicates = 2: even and odd samples are two independent stratified patterns (for an honest
   // error estimate, see error_estimate.h); 1: one pattern over all samples (lower error).
   PixelSampler(SamplerType type, uint64_t seed, uint32_t pixel, uint32_t sample, uint32_t spp, uint32_t replicates = 1)
-      : type_(type), seed_(seed), pixel_(pixel), sample_(sample), spp_(spp), replicates_(replicates) {}
+      : type_(type), pixelKey_(pixelKey(seed, pixel)), sample_(sample), spp_(spp), replicates_(replicates) {}
 
   // Position inside the pixel, [0,1)^2.
   Vec2 pixel2D() const;
@@ -23,10 +23,11 @@ class PixelSampler {
   Vec2 get2D(uint64_t key, uint32_t j, uint32_t count) const;
 
  private:
+  static uint64_t pixelKey(uint64_t seed, uint32_t pixel);
   uint32_t pattern(uint64_t key, uint32_t replicate) const;
   SamplerType type_;
-  uint64_t seed_;
-  uint32_t pixel_, sample_, spp_, replicates_;
+  uint64_t pixelKey_;  // hash of (seed, pixel), computed once per sample
+  uint32_t sample_, spp_, replicates_;
 };
 
 // Dimension keys: distinct for the pixel position and for each (light, path vertex).

@@ -4,19 +4,6 @@
 
 namespace specula {
 
-uint32_t permuteIndex(uint32_t i, uint32_t l, uint32_t p) {
-  if (l <= 1) return 0;
-  uint32_t w = l - 1;
-  w |= w >> 1; w |= w >> 2; w |= w >> 4; w |= w >> 8; w |= w >> 16;
-  do {  // hash within the next power of two, retry until inside [0, l)
-    i ^= p; i *= 0xe170893du; i ^= p >> 16; i ^= (i & w) >> 4; i ^= p >> 8; i *= 0x0929eb3fu;
-    i ^= p >> 23; i ^= (i & w) >> 1; i *= 1u | p >> 27; i *= 0x6935fa69u; i ^= (i & w) >> 11;
-    i *= 0x74dcb303u; i ^= (i & w) >> 2; i *= 0x9e501cc3u; i ^= (i & w) >> 2; i *= 0xc860a3dfu;
-    i &= w; i ^= i >> 5;
-  } while (i >= l);
-  return (i + p) % l;
-}
-
 float hashToUnit(uint32_t i, uint32_t p) {
   i ^= p; i ^= i >> 17; i ^= i >> 10; i *= 0xb36534e5u; i ^= i >> 12; i ^= i >> 21;
   i *= 0x93fc4795u; i ^= 0xdf6e307fu; i ^= i >> 17; i *= 1u | p >> 18;
@@ -26,9 +13,16 @@ float hashToUnit(uint32_t i, uint32_t p) {
 Vec2 jitteredSample(uint32_t s, uint32_t N, uint32_t p) {
   const uint32_t m = std::max(1u, uint32_t(std::ceil(std::sqrt(double(N)))));
   const uint32_t n = (N + m - 1) / m;
-  // A permutation of the m n cells; the first N indices take distinct cells. When m n > N the
-  // empty cells differ per pattern, so the estimate stays unbiased.
-  const uint32_t cell = permuteIndex(s, m * n, p * 0x51633e2du);
+  const uint64_t cells = uint64_t(m) * n;
+  // Sample -> cell by an affine permutation (a s + b) mod cells, a coprime with cells: cheap
+  // (this runs for every pixel sample) and the first N samples take N distinct cells. The offset
+  // b is uniform per pattern, so when cells > N the empty cells differ per pattern and the
+  // estimate stays unbiased.
+  static constexpr uint64_t kPrimes[4] = {2654435761ULL, 2246822519ULL, 3266489917ULL, 668265263ULL};
+  uint64_t a = kPrimes[p & 3u];
+  if (cells % a == 0) a = kPrimes[(p + 1) & 3u];
+  const uint64_t b = (uint64_t(p) * 0x9e3779b97f4a7c15ULL >> 32) % cells;
+  const uint64_t cell = (a % cells * s + b) % cells;
   const float jx = hashToUnit(s, p * 0x967a889bu);
   const float jy = hashToUnit(s, p * 0x368cc8b7u);
   const float x = (float(cell % m) + jx) / float(m);

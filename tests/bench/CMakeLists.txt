@@ -2,3 +2,13 @@
 find_package(benchmark REQUIRED)
 add_executable(image_encode_bench image_encode_bench.cpp)
 target_link_libraries(image_encode_bench PRIVATE specula_core benchmark::benchmark)
+
+# Speed against error (issue 5): samplers x light sampling x spp and adaptive, on the scenes in
+# scenes/; writes docs/bench/speed_vs_error.csv. See docs/bench/README.md.
+add_executable(speed_vs_error speed_vs_error.cpp)
+target_link_libraries(speed_vs_error PRIVATE specula_api)
+target_compile_definitions(speed_vs_error PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(embree_baseline embree_baseline.cpp)
+target_link_libraries(embree_baseline PRIVATE specula_api)
+target_compile_definitions(embree_baseline PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

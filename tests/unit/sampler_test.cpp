@@ -12,15 +12,6 @@
 namespace specula {
 namespace {
 
-TEST(SamplerTest, PermutationIsABijection) {
-  for (uint32_t l : {1u, 2u, 7u, 16u, 100u, 1023u}) {
-    std::set<uint32_t> seen;
-    for (uint32_t i = 0; i < l; ++i) seen.insert(permuteIndex(i, l, 1234567u));
-    EXPECT_EQ(seen.size(), l);
-    EXPECT_LT(*seen.rbegin(), l);
-  }
-}
-
 TEST(SamplerTest, JitteredPointsFillDistinctCells) {
   for (uint32_t n : {4u, 16u, 30u, 64u, 100u}) {
     const uint32_t m = uint32_t(std::ceil(std::sqrt(double(n)))), rows = (n + m - 1) / m;
