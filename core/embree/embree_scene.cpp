@@ -27,6 +27,7 @@ EmbreeScene::EmbreeScene(GeometrySet geometry) : geometry_(std::move(geometry)) 
   RTCDevice device = EmbreeDevice::shared().get();
   scene_ = rtcNewScene(device);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   for (int i = 0; i < int(geometry_.meshes.size()); ++i) {
     // Embree reads vertex buffers 16 bytes at a time: keep one vertex of spare capacity behind
     // the last so that read stays inside our allocation.
@@ -117,10 +118,10 @@ bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax) const {
   return r.tfar < 0;  // Embree sets tfar = -inf on any hit
 }
 
-SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray) const {
+SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray, bool tangents) const {
   const GeomInfo& g = geoms_[hit.geomID];
   switch (g.kind) {
-    case GeomKind::Mesh: return triangleSurface(geometry_.meshes[g.mesh], hit.primID, hit.u, hit.v);
+    case GeomKind::Mesh: return triangleSurface(geometry_.meshes[g.mesh], hit.primID, hit.u, hit.v, tangents);
     case GeomKind::Spheres: return geometry_.spheres.shapes[hit.primID].surface(ray, hit.t);
     case GeomKind::Ellipsoids: return geometry_.ellipsoids.shapes[hit.primID].surface(ray, hit.t);
     case GeomKind::Planes: return geometry_.planes.shapes[hit.primID].surface(ray, hit.t);

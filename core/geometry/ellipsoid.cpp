@@ -58,11 +58,10 @@ Bounds3 Ellipsoid::bounds() const {
   return b;
 }
 
-bool Ellipsoid::intersect(const Ray& ray, float tmin, float tmax, float& tHit) const {
+bool Ellipsoid::localRoots(const Ray& ray, double f[3], double d[3], double& t0, double& t1) const {
   if (!valid_) return false;
   const double fw[3] = {double(ray.o.x) - center_.x, double(ray.o.y) - center_.y, double(ray.o.z) - center_.z};
   const double dw[3] = {ray.d.x, ray.d.y, ray.d.z};
-  double f[3], d[3];
   toLocalD(fw, f);
   toLocalD(dw, d);
   const double a = dot3(d, d);
@@ -80,11 +79,17 @@ bool Ellipsoid::intersect(const Ray& ray, float tmin, float tmax, float& tHit) c
     const double len = std::sqrt(dot3(perp, perp));
     disc = a * (1.0 - len) * (1.0 + len);
   }
-  if (!(disc >= 0.0)) return false;
+  if (!(disc >= 0.0) || !std::isfinite(disc)) return false;
   const double q = -(bp + std::copysign(std::sqrt(disc), bp));
-  double t0 = q / a;
-  double t1 = (q != 0.0) ? c / q : t0;
+  t0 = q / a;
+  t1 = (q != 0.0) ? c / q : t0;
   if (t0 > t1) std::swap(t0, t1);
+  return std::isfinite(t0) && std::isfinite(t1);
+}
+
+bool Ellipsoid::intersect(const Ray& ray, float tmin, float tmax, float& tHit) const {
+  double f[3], d[3], t0, t1;
+  if (!localRoots(ray, f, d, t0, t1)) return false;
   for (double t : {t0, t1}) {
     const float tf = float(t);
     if (tf > tmin && tf < tmax) {
@@ -97,12 +102,23 @@ bool Ellipsoid::intersect(const Ray& ray, float tmin, float tmax, float& tHit) c
 
 SurfaceHit Ellipsoid::surface(const Ray& ray, float tHit) const {
   SurfaceHit h;
-  // Local hit on the unit sphere, reprojected (in double).
-  const double pw[3] = {double(ray.o.x) - center_.x + double(tHit) * ray.d.x,
-                        double(ray.o.y) - center_.y + double(tHit) * ray.d.y,
-                        double(ray.o.z) - center_.z + double(tHit) * ray.d.z};
+  // Local hit on the unit sphere from the double root nearest the float tHit, reprojected (in
+  // double). Re-solving matters far away: f + tHit d with the float tHit is only good to about
+  // eps |o - c| along the ray, which tilts the normal by eps D / (axis) (sphere_scale_test, for the
+  // sphere). A grazing ray whose double discriminant is negative takes its closest approach.
+  double f[3], d[3], t0, t1, t = tHit;
   double pl[3];
-  toLocalD(pw, pl);
+  if (localRoots(ray, f, d, t0, t1)) {
+    t = std::fabs(t0 - tHit) <= std::fabs(t1 - tHit) ? t0 : t1;
+  } else if (valid_) {
+    const double a = dot3(d, d);
+    if (a > 0.0 && std::isfinite(a)) t = -dot3(f, d) / a;
+  }
+  if (valid_) {
+    for (int i = 0; i < 3; ++i) pl[i] = f[i] + t * d[i];
+  } else {
+    pl[0] = 0.0, pl[1] = 1.0, pl[2] = 0.0;
+  }
   const double len = std::sqrt(dot3(pl, pl));
   if (len > 0.0 && std::isfinite(len)) {
     for (double& x : pl) x /= len;

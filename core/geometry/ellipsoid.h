@@ -25,6 +25,8 @@ class Ellipsoid {
   // ~eps * axis ratio, which at ratio 1e3 eats the whole ray-offset margin of pError.
   double inv_[3][3];
   bool valid_ = false;  // M invertible and finite
+  // The ray in the unit-sphere frame (f = M^-1 (o - c), d = M^-1 dir) and its roots t0 <= t1.
+  bool localRoots(const Ray& ray, double f[3], double d[3], double& t0, double& t1) const;
   void toLocalD(const double v[3], double out[3]) const {
     for (int i = 0; i < 3; ++i) out[i] = inv_[i][0] * v[0] + inv_[i][1] * v[1] + inv_[i][2] * v[2];
   }

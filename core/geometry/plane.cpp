@@ -93,9 +93,11 @@ SurfaceHit Plane::surface(const Ray& ray, float tHit) const {
   const double dist = (double(rawN_.x) * p[0] + double(rawN_.y) * p[1] + double(rawN_.z) * p[2] - kd_) * invLenN_;
   for (int i = 0; i < 3; ++i) p[i] -= double(rawN_[i]) * invLenN_ * dist;
   h.p = Vec3(float(p[0]), float(p[1]), float(p[2]));
-  // Half an ulp per coordinate from the single rounding (with margin), plus the double-precision
-  // residue of the snap (relative 1e-12 of the magnitudes involved).
-  h.pError = abs(h.p) * gammaBound(3) + (abs(point_) + abs(ray.o)) * 1e-12f;
+  // Half an ulp per coordinate from the single rounding (gamma1 |p|: a rounding to nearest is off by
+  // at most 2^-24 of the value), plus the double-precision residue of the solve and the snap
+  // (relative 1e-12 of the magnitudes involved). It was gamma3 |p|: a margin that tripled the ray
+  // offsets far from the origin (5.7 ulp measured, now 2.4: tests/robustness/surface_origin_test).
+  h.pError = abs(h.p) * gammaBound(1) + (abs(point_) + abs(ray.o) + abs(h.p)) * 1e-12f;
   h.ng = n_;
   h.ns = n_;
   const double rel[3] = {p[0] - point_.x, p[1] - point_.y, p[2] - point_.z};

@@ -3,6 +3,8 @@
 // shared/NUMERICS.md): a secondary ray leaves a hit from a point pushed just past the hit's
 // floating-point error box, so no fixed epsilon has to fit every scale.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "core/math/vec.h"
@@ -26,9 +28,26 @@ constexpr float gammaBound(int n) {
   return (n * eps) / (1 - n * eps);
 }
 
-// Next representable float towards +inf / -inf.
-inline float nextFloatUp(float v) { return std::nextafter(v, std::numeric_limits<float>::infinity()); }
-inline float nextFloatDown(float v) { return std::nextafter(v, -std::numeric_limits<float>::infinity()); }
+// Next representable float towards +inf / -inf (bit arithmetic, inlined: this runs for every
+// secondary and shadow ray). Infinity and NaN are returned unchanged.
+inline float nextFloatUp(float v) {
+  if (std::isinf(v) && v > 0.0f) return v;
+  if (v == -0.0f) v = 0.0f;
+  uint32_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits = v >= 0.0f ? bits + 1 : bits - 1;
+  std::memcpy(&v, &bits, sizeof bits);
+  return v;
+}
+inline float nextFloatDown(float v) {
+  if (std::isinf(v) && v < 0.0f) return v;
+  if (v == 0.0f) v = -0.0f;
+  uint32_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits = v > 0.0f ? bits - 1 : bits + 1;
+  std::memcpy(&v, &bits, sizeof bits);
+  return v;
+}
 
 // Origin for a ray leaving the surface at p (error box pError, geometric normal ng) in direction w.
 inline Vec3 offsetRayOrigin(Vec3 p, Vec3 pError, Vec3 ng, Vec3 w) {

@@ -76,11 +76,11 @@ SurfaceHit Rectangle::surface(const Ray& ray, float tHit) const {
   // Reproject onto the parallelogram (rounded once from double).
   for (int i = 0; i < 3; ++i) h.p[i] = float(corner_[i] + s * eu_[i] + t * ev_[i]);
   // p comes from double arithmetic (on the plane to ~1e-16 of the summands) and is rounded once to
-  // float, so the bound is half an ulp per coordinate (with margin) plus a relative 1e-12 of the
-  // summands. A float evaluation would need gamma7 (|corner| + |s eu| + |t ev|), which is ~10x
+  // float, so the bound is half an ulp per coordinate (gamma1 |p|; it was gamma3, a margin that
+  // tripled the ray offsets) plus a relative 1e-12 of the summands. A float evaluation would need gamma7 (|corner| + |s eu| + |t ev|), which is ~10x
   // wider and swallows thin geometry (and contact shadows) far from the origin.
   const float sf = float(s), tf = float(t);
-  h.pError = abs(h.p) * gammaBound(3) + (abs(corner_) + abs(eu_ * sf) + abs(ev_ * tf)) * 1e-12f;
+  h.pError = abs(h.p) * gammaBound(1) + (abs(corner_) + abs(eu_ * sf) + abs(ev_ * tf)) * 1e-12f;
   h.ng = n_;
   h.ns = n_;
   h.uv = Vec2(sf, tf);

@@ -1,4 +1,16 @@
 // Sphere intersection (stable quadratic, shared/NUMERICS.md) and surface reconstruction.
+//
+// Both run in double on the ray relative to the centre (as the ellipsoid does). Two reasons, each
+// found by tests/robustness:
+//  * intersect: r^2 and |o - c|^2 overflow float for radii or distances beyond ~1.8e19 (accepted
+//    by the scene format), which made the quadratic return NaN roots: a miss from inside a huge
+//    sphere.
+//  * surface: the hit rebuilt from the float t as (o - c) + t d carries an absolute error of about
+//    eps |o - c|, which reprojection cannot remove along the surface: the normal of a sphere seen
+//    from D = 1000 R was off by ~eps D / R = 6e-5 (sphere_scale_test). Re-solving the root in double
+//    gives the hit (and the normal) to float rounding at any distance, and the hit is rounded once,
+//    so its error bound is half an ulp per coordinate instead of gamma5 (|local| + |p|): ~5x smaller
+//    ray offsets far from the origin.
 #include "core/geometry/sphere.h"
 
 #include <cmath>
@@ -8,6 +20,33 @@ namespace specula {
 namespace {
 
 constexpr float kTwoPi = 2.0f * kPi;
+
+inline double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Roots t0 <= t1 of |f + t d| = r in double. The discriminant comes from the perpendicular distance
+// outside (no b'^2 - a c cancellation near the silhouette) and from b'^2 - a c inside (a sum of two
+// non-negative terms: a ray from inside always hits). False if the line misses.
+bool sphereRoots(const double f[3], const double d[3], double r, double& t0, double& t1) {
+  const double a = dot3(d, d);
+  if (!(a > 0.0) || !std::isfinite(a)) return false;
+  const double bp = dot3(f, d);
+  const double c = dot3(f, f) - r * r;
+  double disc;
+  if (c < 0.0) {
+    disc = bp * bp - a * c;
+  } else {
+    const double k = bp / a;
+    const double perp[3] = {f[0] - k * d[0], f[1] - k * d[1], f[2] - k * d[2]};
+    const double len = std::sqrt(dot3(perp, perp));
+    disc = a * (r - len) * (r + len);
+  }
+  if (!(disc >= 0.0) || !std::isfinite(disc)) return false;
+  const double q = -(bp + std::copysign(std::sqrt(disc), bp));
+  t0 = q / a;
+  t1 = (q != 0.0) ? c / q : t0;
+  if (t0 > t1) std::swap(t0, t1);
+  return std::isfinite(t0) && std::isfinite(t1);
+}
 
 }  // namespace
 
@@ -21,54 +60,53 @@ Bounds3 Sphere::bounds() const {
 }
 
 bool Sphere::intersect(const Ray& ray, float tmin, float tmax, float& tHit) const {
-  const Vec3 f = ray.o - center_;
-  const float a = dot(ray.d, ray.d);
-  if (!(a > 0.0f) || !std::isfinite(a)) return false;
-  const float bp = dot(f, ray.d);  // b' = b / 2
-  const float r2 = radius_ * radius_;
-  const float c = dot(f, f) - r2;
-  // disc = a (r^2 - |f - (b'/a) d|^2), from the perpendicular distance: no b'^2 - ac cancellation
-  // for rays passing near the silhouette. From inside (c < 0) b'^2 - a c is a sum of two
-  // non-negative terms, exact to rounding, and guarantees that a ray from inside always hits.
-  float disc;
-  if (c < 0.0f) {
-    disc = bp * bp - a * c;
-  } else {
-    const Vec3 perp = f - ray.d * (bp / a);
-    const float len = length(perp);
-    disc = a * (radius_ - len) * (radius_ + len);
-  }
-  if (!(disc >= 0.0f)) return false;
-  const float q = -(bp + std::copysign(std::sqrt(disc), bp));
-  float t0 = q / a;
-  float t1 = (q != 0.0f) ? c / q : t0;
-  if (t0 > t1) std::swap(t0, t1);
-  if (t0 > tmin && t0 < tmax) {
-    tHit = t0;
-    return true;
-  }
-  if (t1 > tmin && t1 < tmax) {
-    tHit = t1;
-    return true;
+  const double f[3] = {double(ray.o.x) - center_.x, double(ray.o.y) - center_.y, double(ray.o.z) - center_.z};
+  const double d[3] = {ray.d.x, ray.d.y, ray.d.z};
+  double t0, t1;
+  if (!sphereRoots(f, d, radius_, t0, t1)) return false;
+  for (double t : {t0, t1}) {
+    const float tf = float(t);
+    if (tf > tmin && tf < tmax) {
+      tHit = tf;
+      return true;
+    }
   }
   return false;
 }
 
 SurfaceHit Sphere::surface(const Ray& ray, float tHit) const {
   SurfaceHit h;
-  // Hit relative to the centre, from (o - c) + t d: never rounded at the scale of |c|.
-  Vec3 local = (ray.o - center_) + ray.d * tHit;
-  const float len = length(local);
+  // Hit relative to the centre, in double, from the root nearest the float tHit (re-solved: the float
+  // tHit itself is only good to eps |o - c| along the ray); a grazing ray whose double discriminant
+  // is negative takes its closest approach.
+  const double f[3] = {double(ray.o.x) - center_.x, double(ray.o.y) - center_.y, double(ray.o.z) - center_.z};
+  const double d[3] = {ray.d.x, ray.d.y, ray.d.z};
+  double t0, t1, t = tHit;
+  if (sphereRoots(f, d, radius_, t0, t1)) {
+    t = std::fabs(t0 - tHit) <= std::fabs(t1 - tHit) ? t0 : t1;
+  } else {
+    const double a = dot3(d, d);
+    if (a > 0.0 && std::isfinite(a)) t = -dot3(f, d) / a;
+  }
+  double ld[3] = {f[0] + t * d[0], f[1] + t * d[1], f[2] + t * d[2]};
+  const double len = std::sqrt(dot3(ld, ld));
   // Reproject onto the sphere; a degenerate hit (at the centre) falls back to the north pole.
-  local = (len > 0.0f && std::isfinite(len)) ? local * (radius_ / len) : Vec3(0.0f, radius_, 0.0f);
-  h.p = center_ + local;
-  // Reprojection error (pbrt-v4: gamma5 |p| in object space) plus the rounding of center + local.
-  h.pError = (abs(local) + abs(h.p)) * gammaBound(5);
-  h.ng = safeNormalize(local, Vec3(0.0f, 1.0f, 0.0f));
+  if (len > 0.0 && std::isfinite(len)) {
+    for (double& x : ld) x *= double(radius_) / len;
+  } else {
+    ld[0] = 0.0, ld[1] = radius_, ld[2] = 0.0;
+  }
+  for (int i = 0; i < 3; ++i) h.p[i] = float(double(center_[i]) + ld[i]);
+  const Vec3 local{float(ld[0]), float(ld[1]), float(ld[2])};
+  // p is on the sphere to double rounding and rounded once to float: half an ulp per coordinate
+  // (gamma1 |p|), plus a relative 1e-12 of the summands for the double-precision residue.
+  h.pError = abs(h.p) * gammaBound(1) + (abs(center_) + abs(local)) * 1e-12f;
+  const double inv = 1.0 / double(radius_);
+  h.ng = safeNormalize(Vec3(float(ld[0] * inv), float(ld[1] * inv), float(ld[2] * inv)), Vec3(0.0f, 1.0f, 0.0f));
   h.ns = h.ng;
 
   // Spherical coordinates about +y: theta from +y, phi = atan2(z, x) in [0, 2 pi).
-  const float cosTheta = std::clamp(local.y / radius_, -1.0f, 1.0f);
+  const float cosTheta = std::clamp(float(ld[1] * inv), -1.0f, 1.0f);
   const float theta = std::acos(cosTheta);
   float phi = std::atan2(local.z, local.x);
   if (phi < 0.0f) phi += kTwoPi;

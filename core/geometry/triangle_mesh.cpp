@@ -33,12 +33,17 @@ Vec3 geometricNormal(Vec3 p0, Vec3 p1, Vec3 p2) {
 
 }  // namespace
 
-SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2) {
+SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents) {
   SurfaceHit h;
   const auto& tri = mesh.indices[prim];
   const Vec3 p0 = mesh.positions[tri[0]], p1 = mesh.positions[tri[1]], p2 = mesh.positions[tri[2]];
   const float b0 = 1.0f - b1 - b2;
 
+  // The hit is rebuilt from the barycentrics (never from o + t d) with pbrt's bound
+  // gamma7 (|b0 p0| + |b1 p1| + |b2 p2|). The bound must stay this wide even if p were exact: the
+  // next ray is tested by Embree's float intersector, whose own t error scales with the vertex
+  // coordinates, not with the rounding of p (a bound of gamma1 |p| let outward rays re-hit their
+  // triangle at t ~ 1e-9, tests/unit/geometry_triangle_test).
   const Vec3 q0 = p0 * b0, q1 = p1 * b1, q2 = p2 * b2;
   h.p = q0 + q1 + q2;
   h.pError = (abs(q0) + abs(q1) + abs(q2)) * gammaBound(7);
@@ -55,6 +60,7 @@ SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, fl
     const Vec2 uv0 = mesh.uvs[tri[0]], uv1 = mesh.uvs[tri[1]], uv2 = mesh.uvs[tri[2]];
     h.uv = uv0 * b0 + uv1 * b1 + uv2 * b2;
     h.hasUV = true;
+    if (!tangents) return h;
     // p = p2 + (u - u2, v - v2) solved from the two edges to p2 (pbrt-v4 Triangle).
     const Vec2 d02 = uv0 - uv2, d12 = uv1 - uv2;
     const Vec3 dp02 = p0 - p2, dp12 = p1 - p2;

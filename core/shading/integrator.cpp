@@ -44,9 +44,9 @@ Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, u
   }
 
   Shading sh;
-  sh.hit = embree.surface(rec, ray);
   sh.material = &scene_.materials()[scene_.objectMaterials()[target.index]];
   const Material& m = *sh.material;
+  sh.hit = embree.surface(rec, ray, m.normalMap >= 0);
   sh.wo = -ray.d;
   const bool outside = dot(sh.wo, sh.hit.ng) >= 0.0f;
   sh.ngF = outside ? sh.hit.ng : -sh.hit.ng;
@@ -167,7 +167,7 @@ float Integrator::transmittance(Ray ray, float tmax, TraceStats& stats) const {
     const Material& m = scene_.materials()[scene_.objectMaterials()[what.index]];
     if (m.transmit <= 0.0f) return 0.0f;
     t *= m.transmit;
-    const SurfaceHit hit = embree.surface(rec, ray);
+    const SurfaceHit hit = embree.surface(rec, ray, false);
     ray.o = offsetRayOrigin(hit.p, hit.pError, hit.ng, ray.d);
     if (std::isfinite(tmax)) tmax = dot(target - ray.o, ray.d) / lengthSquared(ray.d);
     if (tmax <= 0.0f) return t;
