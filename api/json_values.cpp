@@ -172,9 +172,22 @@ std::optional<Vec2> readVec2(const JsonNode& node) {
 }
 
 std::optional<Color> readColor(const JsonNode& node) {
+  // Radiance, intensity, irradiance and albedo above 1e30 overflow float when the renderer sums
+  // them over lights, bounces and up to 2^16 samples per pixel (a 3e38 background rendered Inf at
+  // 16 spp: tests/robustness/finite_pixels_test), so they are rejected here.
+  constexpr float kMaxColor = 1e30f;  // compared as stored: the float nearest 1e30 is accepted
+  auto component = [&](const JsonNode& n) -> std::optional<float> {
+    auto x = readFloat(n, NumberRule::nonNegative());
+    if (x && *x > kMaxColor) {
+      n.fail("must be <= 1e30 (brighter values overflow single-precision radiance sums), got " +
+             describeJson(n.value()));
+      return std::nullopt;
+    }
+    return x;
+  };
   const auto& v = node.value();
   if (v.is_number()) {
-    auto x = readFloat(node, NumberRule::nonNegative());
+    auto x = component(node);
     return x ? std::optional<Color>(Color(*x)) : std::nullopt;
   }
   if (!v.is_array() || v.size() != 3) {
@@ -184,7 +197,7 @@ std::optional<Color> readColor(const JsonNode& node) {
   Color out;
   bool ok = true;
   for (int i = 0; i < 3; ++i) {
-    if (auto f = readFloat(node.element(size_t(i)), NumberRule::nonNegative())) out[i] = *f;
+    if (auto f = component(node.element(size_t(i)))) out[i] = *f;
     else ok = false;
   }
   return ok ? std::optional<Color>(out) : std::nullopt;

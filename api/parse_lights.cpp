@@ -31,7 +31,7 @@ std::optional<LightDesc> parseDirectional(ObjectReader& r) {
   if (auto n = r.require("direction")) direction = readNonzeroVec3(*n);
   if (auto n = r.require("irradiance")) irradiance = readColor(*n);
   if (!direction || !irradiance) return std::nullopt;
-  l.direction = *direction;
+  l.direction = normalisableDirection(*direction);  // any nonzero length (the core normalises in float)
   l.irradiance = *irradiance;
   return LightDesc(l);
 }

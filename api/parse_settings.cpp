@@ -1,6 +1,8 @@
 // The "image", "render" and "camera" sections.
 #include <algorithm>
+#include <cfloat>
 #include <climits>
+#include <cmath>
 
 #include "api/json_values.h"
 #include "api/load_context.h"
@@ -75,14 +77,30 @@ void parseCamera(LoadContext& ctx, const JsonNode& node) {
   if (!r.valid()) return;
   CameraDesc& camera = ctx.scene.camera;
   std::optional<Vec3> position, lookAt, up = camera.up;
-  if (auto n = r.require("position")) position = readVec3(*n);
+  auto positionNode = r.require("position");
+  if (positionNode) position = readVec3(*positionNode);
   auto lookAtNode = r.require("look_at");
   if (lookAtNode) lookAt = readVec3(*lookAtNode);
   auto upNode = r.get("up");
   if (upNode) up = readNonzeroVec3(*upNode);
+  if (position && !(std::fabs(position->x) <= kMaxRayCoordinate && std::fabs(position->y) <= kMaxRayCoordinate &&
+                    std::fabs(position->z) <= kMaxRayCoordinate)) {
+    // Every camera ray starts here, and Embree traces no ray whose origin is beyond FLT_LARGE.
+    positionNode->fail("must be within +-1.8e18 on every axis (the range rays can be traced in), got " +
+                       describeJson(positionNode->value()));
+    position.reset();
+  }
+  // The camera forms its view direction in float: the difference must be representable and
+  // normalisable there (a look_at 1e-30 from the position is "different" but gives 0/0).
+  const Vec3 view = (position && lookAt) ? *lookAt - *position : Vec3(0.0f);
+  const float view2 = lengthSquared(view);
   if (position && lookAt) {
     if (*position == *lookAt) {
       lookAtNode->fail("must differ from position (the view direction would be undefined), got " +
+                       describeJson(lookAtNode->value()));
+    } else if (!(view2 >= FLT_MIN) || !std::isfinite(view2)) {
+      lookAtNode->fail("look_at - position cannot be normalised in single precision, so there is no view direction "
+                       "(make them differ by more than 1e-19 and less than 1e19), got " +
                        describeJson(lookAtNode->value()));
     } else if (up && upNode && nearlyParallel(*up, *lookAt - *position)) {
       upNode->fail("must not be parallel to the view direction (look_at - position), got " +
@@ -96,7 +114,7 @@ void parseCamera(LoadContext& ctx, const JsonNode& node) {
   }
   if (position) camera.position = *position;
   if (lookAt) camera.lookAt = *lookAt;
-  if (up) camera.up = *up;
+  if (up) camera.up = normalisableDirection(*up);  // any nonzero length (the camera normalises in float)
   if (auto n = r.get("fov_deg"))
     if (auto v = readFloat(*n, NumberRule::open(0, 180))) camera.fovDeg = *v;
   if (auto n = r.get("fov_axis"))

@@ -28,6 +28,16 @@ double cosineBetween(Vec3 a, Vec3 b) {
   return denom > 0 ? dotD(da, db) / denom : 0.0;
 }
 
+Vec3 normalisableDirection(Vec3 v) {
+  const float l2 = dot(v, v);
+  if (l2 >= 1e-30f && l2 <= 1e30f) return v;
+  const float m = maxComponent(abs(v));
+  if (!(m > 0.0f) || !std::isfinite(m)) return v;
+  int e = 0;
+  std::frexp(m, &e);  // m = f 2^e, f in [0.5, 1)
+  return Vec3(std::ldexp(v.x, 1 - e), std::ldexp(v.y, 1 - e), std::ldexp(v.z, 1 - e));
+}
+
 bool nearlyOrthogonal(Vec3 a, Vec3 b, double cosTolerance) {
   return std::fabs(cosineBetween(a, b)) <= cosTolerance;
 }

@@ -1,5 +1,6 @@
 #include "core/embree/embree_scene.h"
 
+#include <cmath>
 #include <limits>
 
 #include "core/embree/embree_device.h"
@@ -9,6 +10,18 @@ namespace specula {
 namespace {
 
 RTCScene asScene(RTCSceneTy* s) { return s; }
+
+// Embree only traces rays whose origin and direction components are within FLT_LARGE = 1.844e18 in
+// magnitude (so finite) and whose tnear / tfar are not NaN; anything else fails `ray.valid()`, which
+// Debian's build asserts: the whole process aborts (tests/robustness/finite_pixels_test: a light
+// direction of 1e-30 normalised in float, a camera at 1e30). Such a ray cannot be traced: it is
+// reported as a miss (and as unoccluded) instead of being handed to Embree.
+constexpr float kEmbreeLarge = 1.844e18f;
+bool traceable(const Ray& r, float tmin, float tmax) {
+  for (int i = 0; i < 3; ++i)
+    if (!(std::fabs(r.o[i]) <= kEmbreeLarge) || !(std::fabs(r.d[i]) <= kEmbreeLarge)) return false;
+  return tmin == tmin && tmax == tmax && tmin >= 0.0f;
+}
 
 void setRay(RTCRay& r, const Ray& ray, float tmin, float tmax) {
   r.org_x = ray.o.x; r.org_y = ray.o.y; r.org_z = ray.o.z;
@@ -90,6 +103,7 @@ void EmbreeScene::attachShapes(const ShapeGroup<Shape>& group, GeomKind kind, bo
 }
 
 bool EmbreeScene::intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit) const {
+  if (!traceable(ray, tmin, tmax)) return false;
   detail::TraceContext ctx;
   rtcInitIntersectContext(&ctx.base);
   if (kind == RayKind::Camera) ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -109,6 +123,7 @@ bool EmbreeScene::intersect(const Ray& ray, float tmin, float tmax, RayKind kind
 }
 
 bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax) const {
+  if (!traceable(ray, tmin, tmax)) return false;
   detail::TraceContext ctx;
   rtcInitIntersectContext(&ctx.base);
   ctx.kind = RayKind::Shadow;

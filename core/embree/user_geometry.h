@@ -2,6 +2,7 @@
 // Embree user-geometry callbacks for the analytic shapes (internal to core/embree). The callbacks
 // only find t; shading data is rebuilt later for the closest hit. Ray kind travels in an extended
 // intersect context so area-light surfaces can stay invisible to shadow rays.
+#include <algorithm>
 #include <limits>
 
 #include <embree3/rtcore.h>
@@ -20,10 +21,21 @@ inline RayKind rayKindOf(const RTCIntersectContext* ctx) {
   return reinterpret_cast<const TraceContext*>(ctx)->kind;
 }
 
+// Embree's BVH works only within |x| <= FLT_LARGE (1.844e18): a primitive whose bounds reach past
+// it is never hit (a camera inside a sphere of radius 1e30 saw the background). Bounds are clamped
+// into +-kBoundsLimit instead; a box wholly beyond it becomes the flat face of the limit box it lies
+// behind, so rays leaving that way still reach the primitive's own (double-precision) intersection,
+// which returns the true t, however large.
+constexpr float kBoundsLimit = 1e17f;
+
 template <class Shape>
 void shapeBounds(const RTCBoundsFunctionArguments* args) {
   const auto* group = static_cast<const ShapeGroup<Shape>*>(args->geometryUserPtr);
-  const Bounds3 b = group->shapes[args->primID].bounds();
+  Bounds3 b = group->shapes[args->primID].bounds();
+  for (int i = 0; i < 3; ++i) {
+    b.lo[i] = std::clamp(b.lo[i], -kBoundsLimit, kBoundsLimit);
+    b.hi[i] = std::clamp(b.hi[i], -kBoundsLimit, kBoundsLimit);
+  }
   RTCBounds* o = args->bounds_o;
   o->lower_x = b.lo.x; o->lower_y = b.lo.y; o->lower_z = b.lo.z;
   o->upper_x = b.hi.x; o->upper_y = b.hi.y; o->upper_z = b.hi.z;

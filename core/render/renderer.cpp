@@ -27,6 +27,17 @@ std::vector<uint32_t> passSizes(uint32_t spp) {
   return sizes;
 }
 
+// One sample's radiance, clamped to [0, kMaxSampleRadiance] per channel. Float overflows
+// I cos / d^2 for a point light closer than ~1e-19 to the surface it lights (a physical
+// singularity, tests/robustness/finite_pixels_test); 1e30 is also the loader's cap on every
+// colour, and 2^16 samples of it still sum finitely in the film. NaN fails the >= test and
+// becomes 0 (no known source left: a last line of defence).
+constexpr float kMaxSampleRadiance = 1e30f;
+Color finiteSample(Color c) {
+  for (int i = 0; i < 3; ++i) c[i] = c[i] >= 0.0f ? std::min(c[i], kMaxSampleRadiance) : 0.0f;
+  return c;
+}
+
 void enableFlushToZero() {
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
@@ -81,7 +92,8 @@ void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& b
         const PixelSampler sampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
         // One sample per pixel is the pixel centre (no anti-aliasing, as the seed's figure 3a).
         const Vec2 j = rs.spp == 1 ? Vec2(0.5f, 0.5f) : sampler.pixel2D();
-        const Color c = integrator.radiance(camera.generate(float(x) + j.x, float(y) + j.y), sampler, stats);
+        const Color c =
+            finiteSample(integrator.radiance(camera.generate(float(x) + j.x, float(y) + j.y), sampler, stats));
         sum += c;
         if (s & 1u) odd += luminance(c);
       }

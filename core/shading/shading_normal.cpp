@@ -7,7 +7,14 @@ namespace specula {
 Vec3 applyNormalMap(const SurfaceHit& hit, Color texel) {
   const Vec3 n = hit.ns;
   const Vec3 m = texel * 2.0f - Vec3(1.0f);
-  if (!(lengthSquared(m) > 1e-8f) || !isFinite(m)) return n;
+  // A texel whose vector is (nearly) null carries no direction. An 8-bit map cannot even encode the
+  // null vector: grey 128 decodes to (0.0039, 0.0039, 0.0039), and normalising that quantisation
+  // noise tilted the normal by 55 degrees (tests/robustness/degenerate_cases_test). Below 1/16, nine
+  // times the longest 8-bit decode of a null texel (sqrt(3) / 255), keep the normal. Genuine texels
+  // have |m| ~ 1; bilinear blends of two of them fall below 1/16 only when they are 173+ degrees
+  // apart, where no direction between them is meaningful either.
+  constexpr float kMinTexelLength = 1.0f / 16.0f;
+  if (!(lengthSquared(m) >= kMinTexelLength * kMinTexelLength) || !isFinite(m)) return n;
   // Tangent: dpdu made orthogonal to n; fall back to dpdv, then to any perpendicular.
   Vec3 t = hit.dpdu - n * dot(n, hit.dpdu);
   Vec3 b;
