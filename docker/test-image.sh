@@ -8,20 +8,24 @@
 #   3. the base images: debootstrap (minbase) of Debian 12 from the host's own apt mirror, cached as
 #      tarballs, imported as docker.io/library/debian:bookworm and :bookworm-slim, the names that the
 #      Dockerfile's `FROM debian:bookworm[-slim]` resolve to, so the build never pulls
-#   4. podman build --pull=never --network host (the builder stage runs the unit and accuracy tests)
+#   4. podman build --pull=never --network host from a snapshot of the work tree (the builder stage
+#      runs the unit and accuracy tests)
 #   5. the image's config (user, port, volume, entrypoint, healthcheck, env)
-#   6. the runtime stage's contents, through `podman image mount` (no `podman run`): the binary's
-#      libraries all resolve, no toolchain, the user and its data dir; `specula render` in a chroot
-#   7. the entrypoint served from a chroot as the image's non-root user on a free loopback port:
-#      /readyz, two bundled scenes POSTed to /v1/render (valid PNGs of the scene's size), the image's
-#      HEALTHCHECK command, SIGTERM -> exit 0
+#   6. the runtime stage's contents, through `podman image mount` (no `podman run`), seen read-only
+#      with tmpfs where a container has writable space: the binary's libraries all resolve, no
+#      toolchain, the user and its data dir; `specula render` in a chroot as that user
+#   7. the entrypoint with the image's env, as pid 1 of its own pid namespace in that chroot, as the
+#      image's non-root user, on a free loopback port: /readyz and /healthz, two bundled scenes
+#      POSTed to /v1/render (whole PNGs of the scene's size), jobs written to the data volume, the
+#      image's HEALTHCHECK command, SIGTERM during a render -> exit 0 within docker stop's 10 s
 #   8. the image size
 #
 # Run as root. Environment: IMAGE (default localhost/specula:test), JOBS (default: nproc),
 # SPECULA_DOCKER_CACHE (default /var/cache/specula-docker), STORAGE_DRIVER (auto|overlay|vfs),
 # ISOLATION (chroot, the default, which works in sandboxes whose cgroups crun rejects; or oci),
-# NO_CACHE=1 (rebuild every layer), REFRESH_BASE=1
-# (debootstrap again), MIRROR / SECURITY_MIRROR (override the mirrors read from the host's apt).
+# NO_CACHE=1 (rebuild the builder stage from its base; remove the cache folder for a cold start),
+# REFRESH_BASE=1 (debootstrap again), MIRROR / SECURITY_MIRROR (instead of the host's apt mirrors),
+# SOURCE=head (build the last commit rather than the work tree).
 set -euo pipefail
 
 T0=$(date +%s)
@@ -29,18 +33,22 @@ cd "$(dirname "$0")/.."
 REPO=$(pwd)
 
 IMAGE=${IMAGE:-localhost/specula:test}
+BUILDER_IMAGE=${IMAGE%:*}-builder:${IMAGE##*:}
 JOBS=${JOBS:-$(nproc)}
 CACHE=${SPECULA_DOCKER_CACHE:-/var/cache/specula-docker}
 SUITE=bookworm
 BASE_FULL=docker.io/library/debian:$SUITE
 BASE_SLIM=docker.io/library/debian:$SUITE-slim
-SCENES=(two_mirrors.json soft_shadows.json)
+SCENES=(two_mirrors.json soft_shadows.json)   # POSTed to /v1/render
+INFLIGHT_SCENE=two_mirrors_aa.json            # rendering when SIGTERM arrives
 LIVENESS_PATH=/healthz   # what `specula healthcheck` asks by default
 
 STEP="start"
 WORK=""
-SERVER_PID=""
-MOUNTS=()        # mounted by this script, unmounted in reverse order
+SERVER_PID=""      # the unshare process (waited on)
+SERVER_HOST_PID="" # specula serve itself, pid 1 of its own pid namespace (signalled)
+CURL_PID=""
+MOUNTS=()          # mounted by this script, unmounted in reverse order
 IMAGE_MOUNTED=0
 
 elapsed() { local s=$(( $(date +%s) - T0 )); printf '%d:%02d' $((s / 60)) $((s % 60)); }
@@ -55,16 +63,25 @@ cleanup() {
   set +e
   trap - ERR
   if [ -n "$SERVER_PID" ] && kill -0 "$SERVER_PID" 2>/dev/null; then
-    kill -TERM "$SERVER_PID" 2>/dev/null; sleep 1
+    [ -z "$SERVER_HOST_PID" ] || kill -KILL "$SERVER_HOST_PID" 2>/dev/null
+    kill -TERM "$SERVER_PID" 2>/dev/null; sleep 1   # unshare --kill-child takes the server along
     kill -KILL "$SERVER_PID" 2>/dev/null; wait "$SERVER_PID" 2>/dev/null
   fi
+  [ -z "$CURL_PID" ] || kill "$CURL_PID" 2>/dev/null
   local i
   for (( i=${#MOUNTS[@]}-1; i>=0; i-- )); do
-    umount "${MOUNTS[i]}" 2>/dev/null || umount -l "${MOUNTS[i]}" 2>/dev/null \
+    umount -R "${MOUNTS[i]}" 2>/dev/null || umount -R -l "${MOUNTS[i]}" 2>/dev/null \
       || echo "test-image: could not unmount ${MOUNTS[i]}" >&2
   done
   [ "$IMAGE_MOUNTED" = 1 ] && { podman image unmount "$IMAGE" >/dev/null || echo "test-image: podman image unmount $IMAGE failed" >&2; }
-  [ -n "$WORK" ] && rm -rf "$WORK"
+  cd /
+  if [ -n "$WORK" ]; then
+    if findmnt -rn -o TARGET | grep "^$WORK/" >/dev/null; then
+      echo "test-image: something is still mounted under $WORK; left it in place" >&2
+    else
+      rm -rf "$WORK"
+    fi
+  fi
   if [ $rc -eq 0 ]; then echo "test-image: PASSED in $(elapsed)"; else echo "test-image: FAILED after $(elapsed)" >&2; fi
   exit $rc
 }
@@ -247,13 +264,39 @@ import_base "$TAR_SLIM" "$BASE_SLIM"
 
 # --------------------------------------------------------------------------------------------------
 step "4/8 podman build $IMAGE (builder stage builds and runs the unit and accuracy tests)"
-build_args=(--pull=never --network host --format docker --build-arg "JOBS=$JOBS" -f docker/Dockerfile -t "$IMAGE")
+build_args=(--pull=never --network host --format docker --build-arg "JOBS=$JOBS" -f docker/Dockerfile)
 build_args+=(--isolation "${ISOLATION:-chroot}")
-[ "${NO_CACHE:-0}" != 1 ] || build_args+=(--no-cache)
+no_cache=(); [ "${NO_CACHE:-0}" != 1 ] || no_cache=(--no-cache)
+# Build from a snapshot of the work tree taken now (without what .dockerignore leaves out anyway),
+# so that edits made while the build runs can't mix two states of the sources into one image;
+# SOURCE=head takes the last commit instead (git archive HEAD), whatever the work tree holds.
+ctx="$WORK/context"; mkdir -p "$ctx"
+if [ "${SOURCE:-worktree}" = head ]; then
+  git -C "$REPO" archive --format=tar HEAD | tar -C "$ctx" -xf - || die "git archive HEAD failed"
+  ok "build context: git HEAD $(git -C "$REPO" rev-parse --short HEAD) ($(du -sh "$ctx" | cut -f1))"
+else
+  tar -C "$REPO" --exclude=./.git --exclude='./build*' --exclude=./out -cf - . | tar -C "$ctx" -xf - \
+    || die "cannot snapshot $REPO into $ctx"
+  ok "build context: snapshot of the work tree $REPO ($(du -sh "$ctx" | cut -f1))"
+fi
+# One fixed mtime for every file: podman's layer cache keys on mtimes too, and an unchanged
+# install-deps.sh (worktree or commit, touched or not) should not reinstall the build dependencies.
+find "$ctx" -exec touch -h -d @946684800 {} +
+cd "$ctx"
+image_id() { podman image inspect --format '{{.Id}}' "$1" 2>/dev/null || true; }
+old_ids="$(image_id "$IMAGE") $(image_id "$BUILDER_IMAGE")"
 b0=$(date +%s)
-podman build "${build_args[@]}" . 2>&1 | tee "$WORK/build.log" | sed -u 's/^/    | /' \
-  || die "podman build failed (its output is above)"
+# The builder stage is tagged too (a second, fully cached pass), so that the layer cache survives
+# and the previous run's images can be removed instead of piling up untagged in the store.
+podman build "${build_args[@]}" "${no_cache[@]}" --target builder -t "$BUILDER_IMAGE" . 2>&1 | tee "$WORK/build.log" | sed -u 's/^/    | /' \
+  || die "podman build (builder stage: build and tests) failed; its output is above"
+podman build "${build_args[@]}" -t "$IMAGE" . 2>&1 | tee -a "$WORK/build.log" | sed -u 's/^/    | /' \
+  || die "podman build (runtime stage) failed; its output is above"
 ok "built in $(( $(date +%s) - b0 )) s"
+new_ids=" $(image_id "$IMAGE") $(image_id "$BUILDER_IMAGE") "
+for id in $old_ids; do
+  [[ "$new_ids" == *" $id "* ]] || podman rmi "$id" >/dev/null 2>&1 || true
+done
 
 # --------------------------------------------------------------------------------------------------
 step "5/8 image configuration"
@@ -262,17 +305,17 @@ user=$(cfg '{{.Config.User}}')
 [ "$user" = specula ] || die "image user is '$user', expected specula"
 entrypoint_json=$(cfg '{{json .Config.Entrypoint}}')
 [ "$entrypoint_json" = '["specula","serve"]' ] || die "entrypoint is $entrypoint_json"
-cfg '{{json .Config.ExposedPorts}}' | grep -q '"8080/tcp"' || die "8080/tcp is not exposed"
-cfg '{{json .Config.Volumes}}' | grep -q '"/var/lib/specula"' || die "/var/lib/specula is not a volume"
+cfg '{{json .Config.ExposedPorts}}' | grep '"8080/tcp"' >/dev/null || die "8080/tcp is not exposed"
+cfg '{{json .Config.Volumes}}' | grep '"/var/lib/specula"' >/dev/null || die "/var/lib/specula is not a volume"
 health_json=$(cfg '{{json .Config.Healthcheck.Test}}')
 [ "$health_json" = '["CMD","specula","healthcheck"]' ] || die "healthcheck is $health_json (built without --format docker?)"
 workdir=$(cfg '{{.Config.WorkingDir}}')
 mapfile -t IMAGE_ENV < <(podman image inspect --format '{{range .Config.Env}}{{println .}}{{end}}' "$IMAGE" | sed '/^$/d')
 for want in SPECULA_DATA_DIR=/var/lib/specula SPECULA_PORT=8080 SPECULA_HOST=0.0.0.0 \
             SPECULA_ASSETS_DIR=/usr/local/share/specula/scenes; do
-  printf '%s\n' "${IMAGE_ENV[@]}" | grep -qx "$want" || die "image env lacks $want"
+  printf '%s\n' "${IMAGE_ENV[@]}" | grep -x "$want" >/dev/null || die "image env lacks $want"
 done
-printf '%s\n' "${IMAGE_ENV[@]}" | grep -q '^PATH=' || die "image env has no PATH"
+printf '%s\n' "${IMAGE_ENV[@]}" | grep '^PATH=' >/dev/null || die "image env has no PATH"
 ok "user specula, entrypoint $entrypoint_json, 8080/tcp, volume /var/lib/specula, healthcheck $health_json"
 ok "env: ${IMAGE_ENV[*]}"
 
@@ -382,21 +425,23 @@ print(f"{w}x{h}, {channels} channels, {len(pixels)} distinct sampled colours")
 EOF
 scene_size() { python3 -c 'import json,sys; i=json.load(open(sys.argv[1]))["image"]; print(i["width"], i["height"])' "$1"; }
 
-read -r w h < <(scene_size "$REPO/scenes/two_mirrors.json")
+read -r w h < <(scene_size "$ctx/scenes/two_mirrors.json")
 in_image -- specula render /usr/local/share/specula/scenes/two_mirrors.json -o /tmp/cli.png \
   > "$WORK/render.log" 2>&1 || { cat "$WORK/render.log" >&2; die "specula render in the image failed"; }
 ok "specula render two_mirrors.json: $(python3 "$WORK/png_check.py" "$root/tmp/cli.png" "$w" "$h") ($(tr '\r' '\n' < "$WORK/render.log" | grep '^rendered:' | tail -n1))"
 
 # --------------------------------------------------------------------------------------------------
-step "7/8 entrypoint in a chroot as user specula: /readyz, POST /v1/render, HEALTHCHECK, SIGTERM"
+step "7/8 entrypoint as pid 1 in a chroot, user specula: /readyz, POST /v1/render, HEALTHCHECK, SIGTERM"
 in_image -- specula serve --help > "$WORK/serve-help.txt" 2>&1 \
   || { cat "$WORK/serve-help.txt" >&2; die "this build's specula has no working 'serve' command"; }
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 base="http://127.0.0.1:$port"
-# The image's entrypoint and environment as they are, bound to loopback on a free port for the test.
+# The image's entrypoint and environment as they are, bound to loopback on a free port for the test,
+# run as a container runs it: pid 1 of a new pid namespace (pid 1 gets no default signal actions,
+# so this shows that SIGTERM is really handled), its own /proc, the image's user and workdir.
 mapfile -t entrypoint < <(cfg '{{range .Config.Entrypoint}}{{println .}}{{end}}' | sed '/^$/d')
 image_cmd SPECULA_HOST=127.0.0.1 "SPECULA_PORT=$port" -- "${entrypoint[@]}"
-"${CMD[@]}" > "$WORK/serve.log" 2>&1 &
+unshare --pid --fork --kill-child --mount-proc="$root/proc" "${CMD[@]}" > "$WORK/serve.log" 2>&1 &
 SERVER_PID=$!
 deadline=$(( $(date +%s) + 60 ))
 until curl -fsS -o /dev/null --max-time 2 "$base/readyz" 2>/dev/null; do
@@ -404,16 +449,22 @@ until curl -fsS -o /dev/null --max-time 2 "$base/readyz" 2>/dev/null; do
   [ "$(date +%s)" -lt "$deadline" ] || { cat "$WORK/serve.log" >&2; die "no 200 from $base/readyz within 60 s"; }
   sleep 0.2
 done
-ok "ready on $base (pid $SERVER_PID, uid $(ps -o uid= -p "$SERVER_PID" | tr -d ' '))"
-[ "$(ps -o uid= -p "$SERVER_PID" | tr -d ' ')" = "$SPEC_UID" ] || die "the server does not run as specula"
+SERVER_HOST_PID=$(pgrep -P "$SERVER_PID" | head -n1)
+[ -n "$SERVER_HOST_PID" ] || die "cannot find the server under unshare (pid $SERVER_PID)"
+nspid=$(awk '/^NSpid:/ {print $NF}' "/proc/$SERVER_HOST_PID/status")
+srv_uid=$(awk '/^Uid:/ {print $2}' "/proc/$SERVER_HOST_PID/status")
+srv_cmd=$(tr '\0' ' ' < "/proc/$SERVER_HOST_PID/cmdline")
+ok "ready on $base: '${srv_cmd% }', host pid $SERVER_HOST_PID = pid $nspid of its namespace, uid $srv_uid"
+[ "$srv_uid" = "$SPEC_UID" ] || die "the server runs as uid $srv_uid, not specula ($SPEC_UID)"
+[ "$nspid" = 1 ] || die "the server is not pid 1 of its namespace"
 curl -fsS -o /dev/null --max-time 5 "$base$LIVENESS_PATH" || die "GET $LIVENESS_PATH failed"
 ok "GET $LIVENESS_PATH 200, GET /readyz 200"
 
 for s in "${SCENES[@]}"; do
-  read -r w h < <(scene_size "$REPO/scenes/$s")
+  read -r w h < <(scene_size "$ctx/scenes/$s")
   t=$(date +%s.%N)
   meta=$(curl -sS -o "$WORK/${s%.json}.png" -w '%{http_code} %{content_type}' --max-time 300 \
-           -H 'Content-Type: application/json' --data-binary "@$REPO/scenes/$s" "$base/v1/render") \
+           -H 'Content-Type: application/json' --data-binary "@$ctx/scenes/$s" "$base/v1/render") \
     || die "POST /v1/render $s: curl failed"
   code=${meta%% *}; ctype=${meta#* }
   [ "$code" = 200 ] || { head -c 2000 "$WORK/${s%.json}.png" >&2; echo >&2; die "POST /v1/render $s answered $code"; }
@@ -433,16 +484,33 @@ in_image "SPECULA_PORT=$port" -- "${health[@]:1}" > "$WORK/health.log" 2>&1 \
   || { cat "$WORK/health.log" >&2; die "HEALTHCHECK '${health[*]:1}' failed against the running server"; }
 ok "HEALTHCHECK ${health[*]:1}: exit 0"
 
-kill -TERM "$SERVER_PID"
+# SIGTERM while a render is running, as `docker stop` sends it: the image's SPECULA_GRACE_SECONDS
+# lets the running job finish, and the server must be gone (exit 0) within docker's default 10 s.
+curl -sS -o "$WORK/inflight.png" -w '%{http_code}' --max-time 120 -H 'Content-Type: application/json' \
+  --data-binary "@$ctx/scenes/$INFLIGHT_SCENE" "$base/v1/render" > "$WORK/inflight.code" 2>&1 &
+CURL_PID=$!
+deadline=$(( $(date +%s) + 10 ))
+until curl -fsS --max-time 2 "$base/metrics" 2>/dev/null | grep -E '^specula_jobs_running [1-9]' >/dev/null; do
+  [ "$(date +%s)" -lt "$deadline" ] || { echo "    (did not see the job running in /metrics; SIGTERM anyway)"; break; }
+  sleep 0.1
+done
+t_term=$(date +%s.%N)
+kill -TERM "$SERVER_HOST_PID"
 deadline=$(( $(date +%s) + 30 ))
 while kill -0 "$SERVER_PID" 2>/dev/null; do
   [ "$(date +%s)" -lt "$deadline" ] || die "specula serve still running 30 s after SIGTERM"
-  sleep 0.2
+  sleep 0.1
 done
 rc=0; wait "$SERVER_PID" || rc=$?
-SERVER_PID=""
+stop_s=$(python3 -c "import time; print(f'{time.time() - $t_term:.1f}')")
+SERVER_PID=""; SERVER_HOST_PID=""
 [ "$rc" -eq 0 ] || { tail -n 20 "$WORK/serve.log" >&2; die "specula serve exited $rc on SIGTERM, expected 0"; }
-ok "SIGTERM: exit 0"
+wait "$CURL_PID" || true
+CURL_PID=""
+inflight=$(cat "$WORK/inflight.code")
+python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 10 else 1)" "$stop_s" \
+  || die "the server took $stop_s s to stop: docker stop (10 s) would SIGKILL it"
+ok "SIGTERM with a render in flight: exit 0 after $stop_s s; the in-flight POST got $inflight"
 if in_image "SPECULA_PORT=$port" -- "${health[@]:1}" > /dev/null 2>&1; then
   die "HEALTHCHECK still succeeds with the server stopped"
 fi

@@ -31,7 +31,7 @@ int runHealthcheck(int argc, char** argv) {
     if (host == "::") host = "::1";
     long long port = 8080;
     if (auto p = args.integer("--port", 1, 65535)) port = *p;
-    else if (const char* e = std::getenv("SPECULA_PORT")) port = std::atoll(e);
+    else if (const std::string e = envOr("SPECULA_PORT", ""); !e.empty()) port = std::atoll(e.c_str());
     if (port < 1 || port > 65535) throw UsageError("SPECULA_PORT must be in [1, 65535]");
     const std::string path = args.value("--path").value_or("/healthz");
     const long long timeout = args.integer("--timeout", 1, 3600).value_or(5);

@@ -20,7 +20,6 @@ std::shared_ptr<Job> findJob(RouteContext& ctx, const httplib::Request& req, htt
 }
 
 void sendStatus(RouteContext& ctx, httplib::Response& res, int code, const Job& job) {
-  if (code == 201 || code == 202 || code == 200) res.set_header("Location", "/v1/jobs/" + job.id());
   http::sendJson(res, code, api::toJson(ctx.jobs.status(job)));
 }
 
@@ -40,8 +39,10 @@ void submit(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
   const JobService::Submission sub = ctx.jobs.submit(std::move(scene.scene), origin);
   switch (sub.admission) {
     case JobService::Admission::Accepted:
+      res.set_header("Location", "/v1/jobs/" + sub.job->id());
       return sendStatus(ctx, res, 202, *sub.job);
     case JobService::Admission::Replayed:
+      res.set_header("Location", "/v1/jobs/" + sub.job->id());
       res.set_header("Idempotent-Replayed", "true");
       return sendStatus(ctx, res, 200, *sub.job);
     case JobService::Admission::KeyReused:
@@ -77,7 +78,7 @@ void cancel(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
   if (!ctx.jobs.cancel(job, CancelReason::Client))
     return http::sendProblem(res, problems::jobFinished(job->id(), api::jobStateName(job->state())));
   // A running job stops within one tile; its state says canceled once it has.
-  http::sendJson(res, 202, api::toJson(ctx.jobs.status(*job)));
+  sendStatus(ctx, res, 202, *job);
 }
 
 void remove(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {

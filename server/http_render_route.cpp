@@ -49,9 +49,7 @@ void render(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
   if (sub.admission != JobService::Admission::Accepted) return http::sendProblem(res, problems::shuttingDown());
 
   const PeerWatch peer(req);
-  uint64_t seen = sub.job->version();
-  while (!api::isTerminal(sub.job->state())) {
-    seen = sub.job->waitForChange(seen, kPoll);
+  while (!sub.job->waitFinished(kPoll)) {
     if (peer.closed()) {
       ctx.jobs.cancel(sub.job, CancelReason::ClientDisconnected);
       res.status = 499;  // nginx's "client closed request", for the access log; nobody reads it

@@ -24,17 +24,43 @@ struct RouteMatcher {
   }
 };
 
+// httplib 0.11 reads the body of a POST without Content-Length until the peer closes, so
+// `curl -X POST .../cancel` would wait out the read timeout and get 400; and it applies no size
+// limit to a chunked body. Here a request without Content-Length or Transfer-Encoding has no body
+// (RFC 9112, 6.3), and a body over the limit, chunked or not, is answered with 413. The excess is
+// read and dropped (up to kDrainBytes), so that the connection can carry the next request.
+constexpr size_t kDrainBytes = 4u << 20;
+
+httplib::Server::HandlerWithContentReader withDeclaredBody(httplib::Server::Handler handler, size_t limit) {
+  return [handler = std::move(handler), limit](const httplib::Request& req, httplib::Response& res,
+                                               const httplib::ContentReader& reader) {
+    if (!req.has_header("Content-Length") && !req.has_header("Transfer-Encoding")) return handler(req, res);
+    httplib::Request withBody = req;
+    size_t received = 0;
+    const bool ok = reader([&](const char* data, size_t n) {
+      received += n;
+      if (received <= limit) withBody.body.append(data, n);
+      return received <= limit + kDrainBytes;
+    });
+    if (!ok || received > limit) {  // the error handler writes the problem document
+      res.status = received > limit || res.status == 413 ? 413 : 400;
+      return;
+    }
+    handler(withBody, res);
+  };
+}
+
 void addHandler(httplib::Server& svr, const std::string& method, const std::string& pattern,
-                httplib::Server::Handler handler) {
+                httplib::Server::Handler handler, size_t bodyLimit) {
   if (method == "GET") svr.Get(pattern, std::move(handler));
-  else if (method == "POST") svr.Post(pattern, std::move(handler));
-  else if (method == "PUT") svr.Put(pattern, std::move(handler));
-  else if (method == "PATCH") svr.Patch(pattern, std::move(handler));
-  else if (method == "DELETE") svr.Delete(pattern, std::move(handler));
+  else if (method == "POST") svr.Post(pattern, withDeclaredBody(std::move(handler), bodyLimit));
+  else if (method == "PUT") svr.Put(pattern, withDeclaredBody(std::move(handler), bodyLimit));
+  else if (method == "PATCH") svr.Patch(pattern, withDeclaredBody(std::move(handler), bodyLimit));
+  else if (method == "DELETE") svr.Delete(pattern, withDeclaredBody(std::move(handler), bodyLimit));
 }
 
 // httplib answers 404 for a known path with the wrong method; RFC 9110 wants 405 with Allow.
-void addMethodFallbacks(httplib::Server& svr, const std::vector<Route>& routes) {
+void addMethodFallbacks(httplib::Server& svr, const std::vector<Route>& routes, size_t bodyLimit) {
   std::map<std::string, std::set<std::string>> allowed;
   for (const Route& r : routes) allowed[r.pattern].insert(r.method);
   for (const auto& [pattern, methods] : allowed) {
@@ -42,9 +68,12 @@ void addMethodFallbacks(httplib::Server& svr, const std::vector<Route>& routes) 
     for (const std::string& m : methods) allow += (allow.empty() ? "" : ", ") + m;
     for (const char* m : {"GET", "POST", "PUT", "PATCH", "DELETE"}) {
       if (methods.count(m)) continue;
-      addHandler(svr, m, pattern, [allow](const httplib::Request& req, httplib::Response& res) {
-        http::sendProblem(res, problems::methodNotAllowed(req.method, allow));
-      });
+      addHandler(
+          svr, m, pattern,
+          [allow](const httplib::Request& req, httplib::Response& res) {
+            http::sendProblem(res, problems::methodNotAllowed(req.method, allow));
+          },
+          bodyLimit);
     }
   }
 }
@@ -78,14 +107,14 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
   auto matcher = std::make_shared<RouteMatcher>();
   for (auto* group : {&jobRoutes, &renderRoutes, &opsRoutes})
     for (Route& r : (*group)(ctx)) matcher->routes.push_back(std::move(r));
+  const cli::ServeConfig& config = ctx.config;
   std::set<std::string> seen;
   for (const Route& r : matcher->routes) {
-    addHandler(svr, r.method, r.pattern, r.handler);
+    addHandler(svr, r.method, r.pattern, r.handler, config.maxBodyBytes);
     if (seen.insert(r.pattern).second) matcher->patterns.emplace_back(std::regex(r.pattern), &r);
   }
-  addMethodFallbacks(svr, matcher->routes);
+  addMethodFallbacks(svr, matcher->routes, config.maxBodyBytes);
 
-  const cli::ServeConfig& config = ctx.config;
   svr.set_pre_routing_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
     markRequestStart();
     if (!config.corsOrigin.empty()) {

@@ -68,11 +68,7 @@ Job::Job(std::string id, JobOrigin origin, SceneDesc scene, double createdAt)
 }
 
 Job::Job(JobOrigin origin, api::JobStatus finished)
-    : id_(finished.id), origin_(std::move(origin)), status_(std::move(finished)) {
-  imageSettings_.width = status_.width;
-  imageSettings_.height = status_.height;
-  imageSettings_.format = status_.format;
-}
+    : id_(finished.id), origin_(std::move(origin)), status_(std::move(finished)) {}
 
 api::JobStatus Job::status() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -84,20 +80,9 @@ JobState Job::state() const {
   return status_.state;
 }
 
-uint64_t Job::version() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return version_;
-}
-
-uint64_t Job::waitForChange(uint64_t seen, std::chrono::milliseconds timeout) const {
+bool Job::waitFinished(std::chrono::milliseconds timeout) const {
   std::unique_lock<std::mutex> lock(mutex_);
-  cv_.wait_for(lock, timeout, [&] { return version_ != seen; });
-  return version_;
-}
-
-void Job::changed() {
-  ++version_;
-  cv_.notify_all();
+  return cv_.wait_for(lock, timeout, [&] { return api::isTerminal(status_.state); });
 }
 
 std::optional<SceneDesc> Job::start() {
@@ -105,7 +90,6 @@ std::optional<SceneDesc> Job::start() {
   if (status_.state != JobState::Queued || cancel_) return std::nullopt;
   status_.state = JobState::Running;
   status_.startedAt = unixNow();
-  changed();
   std::optional<SceneDesc> scene = std::move(scene_);
   scene_.reset();
   return scene;
@@ -127,7 +111,6 @@ void Job::progress(const RenderProgress& p) {
   q.rays = std::max(q.rays, p.rays);
   q.elapsedS = std::max(q.elapsedS, p.elapsedS);
   q.fraction = std::max(q.fraction, std::min(1.0, double(q.samplesDone) / double(q.samplesPlanned)));
-  changed();
 }
 
 bool Job::finish(JobOutcome outcome) {
@@ -141,7 +124,7 @@ bool Job::finish(JobOutcome outcome) {
   image_ = std::move(outcome.image);
   film_.reset();
   scene_.reset();
-  changed();
+  cv_.notify_all();
   return true;
 }
 

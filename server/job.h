@@ -49,13 +49,11 @@ class Job {
 
   const std::string& id() const { return id_; }
   const JobOrigin& origin() const { return origin_; }
-  const ImageSettings& imageSettings() const { return imageSettings_; }  // how to encode previews
+  const ImageSettings& imageSettings() const { return imageSettings_; }  // how previews are encoded
   api::JobStatus status() const;  // snapshot; queuePosition is the queue's to fill
   api::JobState state() const;
-  // A counter that grows with every change; waitForChange returns when it differs from `seen`
-  // (or at the timeout) and gives the current value.
-  uint64_t version() const;
-  uint64_t waitForChange(uint64_t seen, std::chrono::milliseconds timeout) const;
+  // Blocks until the job is finished or `timeout` has passed; true if finished.
+  bool waitFinished(std::chrono::milliseconds timeout) const;
 
   // Worker side. start() moves queued -> running and hands over the scene; nullopt when a cancel
   // came first (the worker then finishes the job as canceled).
@@ -74,14 +72,11 @@ class Job {
   void dropImage();                          // once persisted, the store serves it
 
  private:
-  void changed();  // under mutex_
-
   const std::string id_;
   const JobOrigin origin_;
-  ImageSettings imageSettings_;
+  const ImageSettings imageSettings_;  // default for a reloaded job (it has no preview)
   mutable std::mutex mutex_;
-  mutable std::condition_variable cv_;
-  uint64_t version_ = 0;
+  mutable std::condition_variable cv_;  // signalled when the job finishes
   api::JobStatus status_;
   std::optional<SceneDesc> scene_;
   std::shared_ptr<const Film> film_;

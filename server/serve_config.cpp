@@ -132,7 +132,7 @@ ServeConfig loadServeConfig(int argc, char** argv, int first, const EnvLookup& e
   for (const Option& o : kOptions) {
     std::optional<Source> source;
     if (auto v = args.value(o.flag)) source = Source{o.flag, *v};
-    else if (const char* e = getenv(o.var)) source = Source{o.var, e};
+    else if (const char* e = getenv(o.var); e && *e) source = Source{o.var, e};  // empty = unset
     if (!source) continue;
     o.apply(config, *source);
     if (std::string(o.flag) == "--assets-dir") assetsGiven = true;

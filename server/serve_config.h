@@ -1,7 +1,7 @@
 #pragma once
 // Settings of `specula serve`, with their defaults, filled in one place from flags and SPECULA_*
-// environment variables (a flag overrides its variable). A bad value is a UsageError naming the
-// flag or the variable; the caller exits with code 2.
+// environment variables (a flag overrides its variable; an empty variable counts as unset). A bad
+// value is a UsageError naming the flag or the variable; the caller exits with code 2.
 #include <cstddef>
 #include <filesystem>
 #include <functional>

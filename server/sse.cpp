@@ -11,7 +11,6 @@ constexpr auto kKeepAlive = std::chrono::seconds(15);
 
 struct StreamState {
   bool started = false;
-  uint64_t version = 0;
   uint64_t eventId = 0;
   std::string last;
   std::chrono::steady_clock::time_point lastWrite;
@@ -32,8 +31,8 @@ void streamJobEvents(httplib::Response& res, std::shared_ptr<Job> job, const Job
   auto st = std::make_shared<StreamState>();
   res.set_chunked_content_provider(
       "text/event-stream", [job = std::move(job), &jobs, st](size_t, httplib::DataSink& sink) {
-        if (st->started) st->version = job->waitForChange(st->version, kPoll);
-        else st->version = job->version();
+        // At most one status event per poll; the final one as soon as the job ends.
+        if (st->started) job->waitFinished(kPoll);
         st->started = true;
         const api::JobStatus s = jobs.status(*job);
         std::string text = api::toJson(s).dump();

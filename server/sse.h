@@ -1,7 +1,7 @@
 #pragma once
 // GET /v1/jobs/{id}/events: a text/event-stream of the job's status. An `event: status` whenever
-// the status document changes (checked every 200 ms, sooner on a change), `: keep-alive` comments
-// when idle, and a final `event: done` with the last status, after which the stream ends.
+// the status document has changed (checked every 200 ms), `: keep-alive` comments when idle, and
+// a final `event: done` with the last status as soon as the job ends, after which the stream ends.
 #include <memory>
 
 #include <httplib.h>

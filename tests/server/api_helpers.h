@@ -31,6 +31,10 @@ nlohmann::json waitForState(httplib::Client& c, const std::string& id, const std
                             std::chrono::seconds limit = std::chrono::seconds(60));
 bool isFinished(const nlohmann::json& status);
 
+// Sends `request` as is over a fresh connection and returns all the server wrote until it closed
+// (or `limit` passed): for requests httplib's client would not send.
+std::string rawExchange(int port, const std::string& request, std::chrono::seconds limit = std::chrono::seconds(10));
+
 FloatImage decodeBody(const std::string& body);
 // The 8-bit value of channel `ch` of pixel (x, y) of a decoded PNG.
 int pixel8(const FloatImage& image, int x, int y, int ch = 0);

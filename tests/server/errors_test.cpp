@@ -91,6 +91,38 @@ TEST(ServerErrors, BodyOverTheLimitIs413) {
   EXPECT_EQ(p["limit"], 1000);
 }
 
+TEST(ServerErrors, ChunkedBodyOverTheLimitIs413Too) {
+  ServerProcess server({{"--max-body-bytes", "1000"}});
+  auto c = server.client();
+  const std::string big = std::string(3000, ' ') + backgroundScene(8, 8);
+  const auto res = c->Post(
+      "/v1/jobs",
+      [&](size_t offset, httplib::DataSink& sink) {  // no length given: chunked transfer encoding
+        if (offset < big.size()) sink.write(big.data() + offset, std::min<size_t>(500, big.size() - offset));
+        else sink.done();
+        return true;
+      },
+      "application/json");
+  expectProblem(res, 413, "payload-too-large");
+  EXPECT_EQ(c->Get("/healthz")->status, 200);  // the connection still works
+}
+
+TEST(ServerErrors, PostWithoutContentLengthHasNoBodyAndIsAnsweredAtOnce) {
+  ServerProcess server;
+  // What `curl -X POST URL` sends: no Content-Length, no body. httplib 0.11 on its own would wait
+  // for the connection to close and answer 400.
+  const auto start = std::chrono::steady_clock::now();
+  const std::string reply =
+      rawExchange(server.port(), "POST /v1/jobs/0123456789abcdef0123456789abcdef/cancel HTTP/1.1\r\n"
+                                 "Host: localhost\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(reply.rfind("HTTP/1.1 404", 0), 0u) << reply;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, seconds(4));  // well inside the 5 s read timeout
+  const std::string submit = rawExchange(server.port(), "POST /v1/jobs HTTP/1.1\r\nHost: localhost\r\n"
+                                                        "Content-Type: application/json\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(submit.rfind("HTTP/1.1 400", 0), 0u) << submit;
+  EXPECT_NE(submit.find("invalid-json"), std::string::npos) << submit;
+}
+
 TEST(ServerErrors, ImageOverThePixelLimitIs413) {
   ServerProcess server({{"--max-pixels", "1000"}});
   auto c = server.client();

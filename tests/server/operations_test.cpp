@@ -34,6 +34,13 @@ TEST(ServerOperations, BadSettingsAreAStartupErrorWithExitCode2) {
   EXPECT_NE(help.output.find("SPECULA_MAX_PIXELS"), std::string::npos);
 }
 
+TEST(ServerOperations, EmptyVariablesCountAsUnset) {
+  // As compose files and templates leave them: the defaults apply (and no token is required).
+  ServerProcess server({{}, {{"SPECULA_WORKERS", ""}, {"SPECULA_API_TOKEN", ""}, {"SPECULA_QUEUE", ""}}});
+  auto c = server.client();
+  postJob(*c, backgroundScene(8, 8));
+}
+
 TEST(ServerOperations, HealthcheckSubcommandAndCleanStop) {
   ServerProcess server;
   const CommandResult ok = runSpecula({"healthcheck", "--port", std::to_string(server.port())});
@@ -54,15 +61,21 @@ TEST(ServerOperations, MetricsCountJobsRaysAndRequestsByRoute) {
   waitForState(*c, id, "succeeded");
   c->Get("/v1/jobs/" + id);
   c->Get("/v1/jobs/0123456789abcdef0123456789abcdef");
-  const auto res = c->Get("/metrics");
-  ASSERT_EQ(res->status, 200);
-  EXPECT_EQ(res->get_header_value("Content-Type").rfind("text/plain; version=0.0.4", 0), 0u);
-  const std::string m = res->body;
+  // A request is counted right after its response is sent, so the scrape may come first: poll.
+  const std::string counted404 = "specula_http_requests_total{route=\"/v1/jobs/{id}\",status=\"404\"} 1\n";
+  std::string m;
+  for (const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+       m.find(counted404) == std::string::npos && std::chrono::steady_clock::now() < deadline;) {
+    const auto res = c->Get("/metrics");
+    ASSERT_EQ(res->status, 200);
+    EXPECT_EQ(res->get_header_value("Content-Type").rfind("text/plain; version=0.0.4", 0), 0u);
+    m = res->body;
+  }
   EXPECT_NE(m.find("specula_jobs{state=\"succeeded\"} 1\n"), std::string::npos) << m;
   EXPECT_NE(m.find("specula_jobs{state=\"running\"} 0\n"), std::string::npos) << m;
   EXPECT_NE(m.find("specula_queue_depth 0\n"), std::string::npos) << m;
   EXPECT_NE(m.find("specula_http_requests_total{route=\"/v1/jobs\",status=\"202\"} 1\n"), std::string::npos) << m;
-  EXPECT_NE(m.find("specula_http_requests_total{route=\"/v1/jobs/{id}\",status=\"404\"} 1\n"), std::string::npos) << m;
+  EXPECT_NE(m.find(counted404), std::string::npos) << m;
   std::smatch rays;
   ASSERT_TRUE(std::regex_search(m, rays, std::regex("specula_rays_traced_total (\\d+)"))) << m;
   EXPECT_EQ(std::stoll(rays[1]), 64);  // one camera ray per pixel, all missing

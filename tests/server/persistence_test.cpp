@@ -14,7 +14,8 @@ using nlohmann::json;
 using std::chrono::seconds;
 
 TEST(ServerPersistence, RestartKeepsFinishedJobsAndTheirImages) {
-  const auto dir = makeTempDir("persist");
+  const TempDir data("persist");
+  const auto& dir = data.path();
   std::vector<std::string> ids;
   std::vector<std::string> images;
   {
@@ -44,7 +45,8 @@ TEST(ServerPersistence, RestartKeepsFinishedJobsAndTheirImages) {
 }
 
 TEST(ServerPersistence, KillDuringARunningJobGivesFailedInterruptedAfterRestart) {
-  const auto dir = makeTempDir("crash");
+  const TempDir data("crash");
+  const auto& dir = data.path();
   std::string running, waiting, finished;
   {
     ServerProcess server({{"--max-spp", "65536"}, {}, dir});

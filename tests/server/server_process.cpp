@@ -73,18 +73,22 @@ int decodeStatus(int status) {
 
 }  // namespace
 
-fs::path makeTempDir(const std::string& tag) {
+TempDir::TempDir(const std::string& tag) {
   static std::atomic<int> counter{0};
-  const fs::path d = fs::temp_directory_path() /
-                     ("specula_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  path_ = fs::temp_directory_path() /
+          ("specula_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  fs::remove_all(path_);
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
 }
 
 ServerProcess::ServerProcess(ServerOptions options) {
-  dataDir_ = options.dataDir.empty() ? makeTempDir("data") : options.dataDir;
-  logFile_ = makeTempDir("log") / "server.log";
+  dataDir_ = options.dataDir.empty() ? scratch_.path() / "data" : options.dataDir;
+  logFile_ = scratch_.path() / "server.log";
   // One render thread per job by default: the tests share two cores with each other.
   std::vector<std::string> args{"serve", "--host", "127.0.0.1", "--port", "0", "--data-dir", dataDir_.string(),
                                 "--threads", "1"};
@@ -154,7 +158,8 @@ void ServerProcess::kill9() {
 std::string ServerProcess::log() const { return readFile(logFile_); }
 
 CommandResult runSpecula(const std::vector<std::string>& args, const std::map<std::string, std::string>& env) {
-  const fs::path logFile = makeTempDir("cmd") / "out.log";
+  const TempDir scratch("command");
+  const fs::path logFile = scratch.path() / "out.log";
   const pid_t pid = spawn(args, env, logFile);
   int status = 0;
   ::waitpid(pid, &status, 0);

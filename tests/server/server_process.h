@@ -16,7 +16,18 @@
 
 namespace specula::test {
 
-std::filesystem::path makeTempDir(const std::string& tag);
+// A fresh folder under the system temp folder, removed with everything in it at the end of scope.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag);
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 struct ServerOptions {
   ServerOptions() = default;
@@ -25,7 +36,7 @@ struct ServerOptions {
 
   std::vector<std::string> args;           // extra flags for `specula serve`
   std::map<std::string, std::string> env;  // extra environment variables
-  std::filesystem::path dataDir;           // empty: a fresh temporary folder
+  std::filesystem::path dataDir;           // empty: a fresh temporary folder (removed at the end)
 };
 
 class ServerProcess {
@@ -47,6 +58,7 @@ class ServerProcess {
   std::string log() const;  // everything it wrote to stdout and stderr
 
  private:
+  TempDir scratch_{"server"};  // the working folder, the log and (unless given) the data
   pid_t pid_ = -1;
   int port_ = 0;
   std::filesystem::path dataDir_, logFile_;
