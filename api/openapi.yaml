@@ -204,6 +204,24 @@ paths:
         "429": {$ref: "#/components/responses/QueueFull"}
         "500": {$ref: "#/components/responses/Problem"}
         "503": {$ref: "#/components/responses/ShuttingDown"}
+  /v1/validate:
+    post:
+      tags: [render]
+      summary: Check a scene without rendering it
+      description: |
+        The same checks as POST /v1/render and POST /v1/jobs (content type, body size, every rule of
+        the scene format, the server's limits); nothing is queued or rendered.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/Scene"}
+      responses:
+        "204": {description: The scene is valid.}
+        "400": {$ref: "#/components/responses/BadScene"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
   /v1/openapi.yaml:
     get:
       tags: [operations]
@@ -214,6 +232,17 @@ paths:
           description: OpenAPI 3.0 YAML.
           content:
             application/yaml: {schema: {type: string}}
+  /livez:
+    get:
+      tags: [operations]
+      summary: Liveness (the process answers); /healthz answers the same
+      security: []
+      responses:
+        "200":
+          description: Alive.
+          content:
+            application/json:
+              schema: {type: object, properties: {status: {type: string, enum: [ok]}}}
   /healthz:
     get:
       tags: [operations]

@@ -16,15 +16,18 @@ std::vector<Route> opsRoutes(RouteContext& ctx) {
                                         {"render", "/v1/render"},
                                         {"openapi", "/v1/openapi.yaml"},
                                         {"metrics", "/metrics"},
-                                        {"health", "/healthz"},
+                                        {"validate", "/v1/validate"},
+                                        {"live", "/livez"},
                                         {"ready", "/readyz"}}}});
                     },
                     true});
-  routes.push_back({"GET", "/healthz", "/healthz",
-                    [](const httplib::Request&, httplib::Response& res) {
-                      http::sendJson(res, 200, {{"status", "ok"}});
-                    },
-                    true});
+  // Liveness: /livez (the Kubernetes name) and /healthz answer the same.
+  for (const char* path : {"/livez", "/healthz"})
+    routes.push_back({"GET", path, path,
+                      [](const httplib::Request&, httplib::Response& res) {
+                        http::sendJson(res, 200, {{"status", "ok"}});
+                      },
+                      true});
   routes.push_back({"GET", "/readyz", "/readyz",
                     [&ctx](const httplib::Request&, httplib::Response& res) {
                       if (!ctx.jobs.accepting()) return http::sendProblem(res, api::problems::shuttingDown());

@@ -59,11 +59,21 @@ void render(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
   answer(ctx, res, *sub.job);
 }
 
+// POST /v1/validate: the same checks as a render request (content type, size, every rule of the
+// scene format, the server's limits), without rendering: 204, or the 400 problem a render gets.
+void validate(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  auto parsed = http::readSceneRequest(req, ctx.config);
+  if (auto* p = std::get_if<api::Problem>(&parsed)) return http::sendProblem(res, *p);
+  res.status = 204;
+}
+
 }  // namespace
 
 std::vector<Route> renderRoutes(RouteContext& ctx) {
   return {{"POST", "/v1/render", "/v1/render",
-           [&ctx](const httplib::Request& req, httplib::Response& res) { render(ctx, req, res); }}};
+           [&ctx](const httplib::Request& req, httplib::Response& res) { render(ctx, req, res); }},
+          {"POST", "/v1/validate", "/v1/validate",
+           [&ctx](const httplib::Request& req, httplib::Response& res) { validate(ctx, req, res); }}};
 }
 
 }  // namespace specula::server

@@ -47,6 +47,11 @@ TEST(ServerOperations, HealthcheckSubcommandAndCleanStop) {
   EXPECT_EQ(ok.code, 0) << ok.output;
   const CommandResult viaEnv = runSpecula({"healthcheck"}, {{"SPECULA_PORT", std::to_string(server.port())}});
   EXPECT_EQ(viaEnv.code, 0) << viaEnv.output;
+  const std::string url = "http://127.0.0.1:" + std::to_string(server.port());
+  const CommandResult viaUrl = runSpecula({"healthcheck", url});
+  EXPECT_EQ(viaUrl.code, 0) << viaUrl.output;
+  EXPECT_EQ(runSpecula({"healthcheck", url + "/no-such-route"}).code, 1);
+  EXPECT_EQ(runSpecula({"healthcheck", "ftp://x"}).code, 2);
   const int port = server.port();
   EXPECT_EQ(server.stop(), 0) << server.log();
   EXPECT_NE(server.log().find("stopped"), std::string::npos);
@@ -93,6 +98,28 @@ TEST(ServerOperations, AccessLogHasOneStructuredLinePerRequest) {
                                                 "route=/v1/jobs/\\{id\\} status=404 bytes=\\d+ ms=[0-9.]+")))
       << log;
   EXPECT_TRUE(std::regex_search(log, std::regex("access method=GET path=/healthz route=/healthz status=200"))) << log;
+}
+
+TEST(ServerOperations, LivezAndValidate) {
+  ServerProcess server;
+  auto c = server.client();
+  const auto live = c->Get("/livez");
+  ASSERT_TRUE(live);
+  EXPECT_EQ(live->status, 200);
+  const auto ok = c->Post("/v1/validate", test::backgroundScene(8, 8), "application/json");
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 204);
+  EXPECT_TRUE(ok->body.empty());
+  const auto bad = c->Post("/v1/validate", R"({"image": {"width": 0, "height": 4}})", "application/json");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_EQ(bad->get_header_value("Content-Type"), "application/problem+json");
+  EXPECT_EQ(nlohmann::json::parse(bad->body)["pointer"], "/image/width");
+  const auto wrongType = c->Post("/v1/validate", "{}", "text/plain");
+  ASSERT_TRUE(wrongType);
+  EXPECT_EQ(wrongType->status, 415);
+  // Nothing was rendered or queued.
+  EXPECT_EQ(nlohmann::json::parse(c->Get("/v1/jobs")->body)["jobs"].size(), 0u);
 }
 
 TEST(ServerOperations, ServesItsOpenApiDocument) {
