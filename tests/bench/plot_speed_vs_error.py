@@ -9,12 +9,14 @@ Needs matplotlib (not run by CI):
 """
 import argparse
 import csv
+import io
 import os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from PIL import Image  # noqa: E402  (matplotlib depends on Pillow)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -27,23 +29,14 @@ TITLES = {
 }
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--csv", default=os.path.join(ROOT, "docs/bench/speed_vs_error.csv"))
-    ap.add_argument("--mitsuba-csv", default=os.path.join(ROOT, "docs/bench/mitsuba_soft_shadows.csv"))
-    ap.add_argument("--out", default=os.path.join(ROOT, "docs/bench/speed_vs_error.png"))
-    args = ap.parse_args()
-
-    curves = {}  # scene -> label -> (style, [(t, e)]) in the CSV's order (spp up, or target down)
-    scenes = []
-    with open(args.csv) as f:
+def read_specula(path):
+    """scene -> label -> (style, [(t, e)]) in the CSV's order (spp up, or target down)."""
+    curves = {}
+    with open(path) as f:
         for row in csv.DictReader(f):
             if row["mode"] not in ("fixed", "adaptive"):
                 continue
             s = row["scene"]
-            if s not in curves:
-                curves[s] = {}
-                scenes.append(s)
             adaptive = row["mode"] == "adaptive"
             solid = row["light_sampling"] == "solid_angle"
             label = ("adaptive " if adaptive else "") + f"{row['sampler']} {row['light_sampling']}"
@@ -53,7 +46,22 @@ def main():
             else:
                 style = dict(color=SAMPLER_COLOURS[row["sampler"]], linestyle="-" if solid else "--",
                              marker="o" if solid else "^", markersize=3.5, linewidth=1.3)
-            curves[s].setdefault(label, (style, []))[1].append((float(row["time_s"]), float(row["rel_rmse"])))
+            curves.setdefault(s, {}).setdefault(label, (style, []))[1].append(
+                (float(row["time_s"]), float(row["rel_rmse"])))
+    return curves
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--csv", default=os.path.join(ROOT, "docs/bench/speed_vs_error.csv"))
+    ap.add_argument("--mitsuba-csv", default=os.path.join(ROOT, "docs/bench/mitsuba_soft_shadows.csv"))
+    ap.add_argument("--specula-comparison-csv",
+                    default=os.path.join(ROOT, "docs/bench/mitsuba_comparison_specula.csv"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs/bench/speed_vs_error.png"))
+    args = ap.parse_args()
+
+    curves = read_specula(args.csv)
+    scenes = list(curves)
     mitsuba = {}
     if os.path.exists(args.mitsuba_csv):
         mcol = {"independent": "black", "stratified": "dimgray", "multijitter": "tab:purple", "ldsampler": "tab:brown"}
@@ -66,10 +74,12 @@ def main():
                 mitsuba.setdefault(row["scene"], {}).setdefault(label, (style, []))[1].append(
                     (float(row["time_s"]), float(row["rel_rmse"])))
 
+    # Specula's curves for the Mitsuba panel: from the same run_mitsuba_comparison.sh run when there.
+    same_run = read_specula(args.specula_comparison_csv) if os.path.exists(args.specula_comparison_csv) else {}
     panels = [(s, TITLES.get(s, s), curves[s]) for s in scenes]
     for s, m in mitsuba.items():
         if s in curves:  # Specula's sobol curves against every Mitsuba configuration
-            mine = {k: v for k, v in curves[s].items() if "sobol" in k}
+            mine = {k: v for k, v in same_run.get(s, curves[s]).items() if "sobol" in k}
             mine = {("Specula " + k): v for k, v in mine.items()}
             panels.append((s, f"{s}: Specula (sobol) against Mitsuba 3 scalar_rgb direct\n(same reference, both 2 threads)",
                            {**mine, **m}))
@@ -96,7 +106,10 @@ def main():
     fig.suptitle("Error against time. Fixed: spp 1, 2, 4 ... 256 along each line; "
                  "adaptive: target_error 0.2 ... 0.01, at most 1024 spp", fontsize=11)
     fig.tight_layout()
-    fig.savefig(args.out, dpi=100)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    # A 256-colour palette keeps the committed PNG small; the plot has few colours.
+    Image.open(buf).convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(args.out, optimize=True)
     print(f"wrote {args.out}")
 
 
