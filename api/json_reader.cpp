@@ -95,6 +95,36 @@ std::string formatRounded(double value, int significantDigits) {
   return buf;
 }
 
+std::string validUtf8(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  const auto byte = [&](size_t i) { return i < text.size() ? static_cast<unsigned char>(text[i]) : 0u; };
+  const auto cont = [&](size_t i, unsigned lo = 0x80, unsigned hi = 0xBF) {
+    const unsigned c = byte(i);
+    return i < text.size() && c >= lo && c <= hi;
+  };
+  for (size_t i = 0; i < text.size();) {
+    const unsigned c = byte(i);
+    size_t n = 0;  // length of a well-formed sequence starting at i (RFC 3629, table 3-7 of Unicode)
+    if (c < 0x80) n = 1;
+    else if (c >= 0xC2 && c <= 0xDF) n = cont(i + 1) ? 2 : 0;
+    else if (c == 0xE0) n = cont(i + 1, 0xA0) && cont(i + 2) ? 3 : 0;
+    else if ((c >= 0xE1 && c <= 0xEC) || c == 0xEE || c == 0xEF) n = cont(i + 1) && cont(i + 2) ? 3 : 0;
+    else if (c == 0xED) n = cont(i + 1, 0x80, 0x9F) && cont(i + 2) ? 3 : 0;
+    else if (c == 0xF0) n = cont(i + 1, 0x90) && cont(i + 2) && cont(i + 3) ? 4 : 0;
+    else if (c >= 0xF1 && c <= 0xF3) n = cont(i + 1) && cont(i + 2) && cont(i + 3) ? 4 : 0;
+    else if (c == 0xF4) n = cont(i + 1, 0x80, 0x8F) && cont(i + 2) && cont(i + 3) ? 4 : 0;
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";  // U+FFFD REPLACEMENT CHARACTER, for this one byte
+      ++i;
+    } else {
+      out.append(text.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
+}
+
 std::string quote(std::string_view text) { return shorten(dumpSafe(nlohmann::json(std::string(text)))); }
 
 JsonNode JsonNode::child(std::string_view key) const {

@@ -38,6 +38,10 @@ std::string formatNumber(double value);
 std::string formatRounded(double value, int significantDigits = 6);
 // A string value quoted as JSON (control characters escaped), shortened when long.
 std::string quote(std::string_view text);
+// `text` with every byte that is not part of a well-formed UTF-8 sequence replaced by U+FFFD.
+// Client bytes (the body around a syntax error, a header, a decoded path) reach messages, and a
+// JSON document must be UTF-8: nlohmann's dump() throws on anything else.
+std::string validUtf8(std::string_view text);
 
 class JsonNode {
  public:

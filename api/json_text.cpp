@@ -28,14 +28,15 @@ std::string pointerOf(const std::vector<Frame>& stack) {
 
 // The message without nlohmann's "[json.exception.x.nnn] " prefix.
 std::string detail(const json::exception& e) {
-  const std::string what = e.what();
+  const std::string what = validUtf8(e.what());
   const size_t end = what.find("] ");
   return end != std::string::npos ? what.substr(end + 2) : what;
 }
 
 std::string syntaxMessage(const json::parse_error& e) {
-  // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
-  const std::string what = e.what();
+  // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ...
+  // last read: '<the bytes read>'", which may be any bytes of the text, not UTF-8.
+  const std::string what = validUtf8(e.what());
   const size_t at = what.find(" at line ");
   if (at != std::string::npos) return "invalid JSON" + what.substr(at);
   const size_t colon = what.find(": ");

@@ -1,6 +1,23 @@
 #include "api/problem.h"
 
+#include "api/json_reader.h"
+
 namespace specula::api {
+
+namespace {
+
+// Details quote the client (a Content-Type header, a percent-decoded path, a query value, the
+// body around a syntax error): any bytes. The document must be UTF-8, or dumping it throws and
+// the client gets a 500 instead of its 4xx.
+void makeValidUtf8(nlohmann::json& j) {
+  if (j.is_string()) {
+    j = validUtf8(j.get_ref<const std::string&>());
+  } else if (j.is_structured()) {
+    for (auto& item : j) makeValidUtf8(item);
+  }
+}
+
+}  // namespace
 
 nlohmann::json Problem::toJson() const {
   nlohmann::json j = extensions.is_object() ? extensions : nlohmann::json::object();
@@ -8,6 +25,7 @@ nlohmann::json Problem::toJson() const {
   j["title"] = title;
   j["status"] = status;
   if (!detail.empty()) j["detail"] = detail;
+  makeValidUtf8(j);
   return j;
 }
 

@@ -46,10 +46,13 @@ seeds() {
   esac
   ls -d "fuzz/seeds/$1"/* "tests/data/fuzz/$1"/* 2>/dev/null || true
 }
-dict() {
+flags() {
   case "$1" in
     scene_loader) echo "-dict=fuzz/scene.dict" ;;
-    http_request) echo "-dict=fuzz/http.dict" ;;
+    # Every input starts and stops a JobService (worker threads, Embree/TBB thread state), so
+    # libFuzzer's per-input leak check would run LeakSanitizer on almost every input (10x slower).
+    # Leaks are still checked when the process exits, and by scripts/sanitize.sh.
+    http_request) echo "-dict=fuzz/http.dict -detect_leaks=0" ;;
   esac
 }
 
@@ -68,7 +71,7 @@ for t in "${TARGETS[@]}"; do
   t0=$(date +%s)
   # shellcheck disable=SC2046
   if "$bin" -max_total_time="$SECONDS_PER_TARGET" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
-      -print_final_stats=1 -artifact_prefix="$artifacts" $(dict "$t") "$corpus" "$seedDir" \
+      -print_final_stats=1 -artifact_prefix="$artifacts" $(flags "$t") "$corpus" "$seedDir" \
       >"$BUILD_DIR/fuzz-$t.log" 2>&1; then
     echo "fuzz: $t clean after $(( $(date +%s) - t0 )) s: $(grep -E '^(stat::number_of_executed_units|#[0-9]+ +DONE)' "$BUILD_DIR/fuzz-$t.log" | tr '\n' ' ')"
   else

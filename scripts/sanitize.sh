@@ -54,9 +54,11 @@ for mode in "${MODES[@]}"; do
   case "$mode" in
     asan)
       dir=${ASAN_DIR:-build-asan}
-      configure_and_build "$dir" "address,undefined"
+      configure_and_build "$dir" "address,undefined" specula unit_tests accuracy_tests robustness_tests cli_tests server_tests
       echo "sanitize: asan built in $(( $(date +%s) - start )) s"
-      export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$ROOT/$dir/sanitizer-reports/asan"
+      # The slow unwinder: Debian's libraries have no frame pointers, and the fast one stops at the
+      # first of their frames, so a leak's stack would not show who allocated it (lsan.supp).
+      export ASAN_OPTIONS="fast_unwind_on_malloc=0:malloc_context_size=20:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$ROOT/$dir/sanitizer-reports/asan"
       export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$ROOT/$dir/sanitizer-reports/ubsan"
       export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
       run_tests "$dir" -L 'unit|accuracy|robustness|cli|server' || failed+=(asan)
