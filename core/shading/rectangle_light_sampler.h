@@ -23,6 +23,7 @@ class RectangleLightSampler {
  private:
   bool sampleArea(Vec2 u, Vec3& y, float& weight) const;
   bool sampleSolidAngle(Vec2 u, Vec3& y, float& weight) const;
+  bool sampleSolidAngleFloat(Vec2 u, Vec3& y, float& weight) const;  // large solid angles
 
   const Rectangle& light_;
   Vec3 x_;
@@ -32,8 +33,11 @@ class RectangleLightSampler {
   // Spherical rectangle in the local frame (ex, ey, ez) at x, all in double.
   double ex_[3], ey_[3], ez_[3];
   double x0_, x1_, y0_, y1_, z0_;
-  double b0_, b1_, k_;
+  double b0_, b1_, k_, z0sq_ = 0, oneMinusB0sq_ = 0;
   double solidAngle_ = 0;
+  struct {
+    float omega, sinK, cosK, b0, b1, oneMinusB0sq, x0, x1, y0, y1, z0, z0sq;
+  } f_{};
 };
 
 }  // namespace specula

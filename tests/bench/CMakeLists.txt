@@ -12,3 +12,6 @@ target_compile_definitions(speed_vs_error PRIVATE SPECULA_SOURCE_DIR="${PROJECT_
 add_executable(embree_baseline embree_baseline.cpp)
 target_link_libraries(embree_baseline PRIVATE specula_api)
 target_compile_definitions(embree_baseline PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(light_sampler_bench light_sampler_bench.cpp)
+target_link_libraries(light_sampler_bench PRIVATE specula_core benchmark::benchmark)

@@ -3,7 +3,9 @@
 // Omega_cell / Omega), and both strategies converging to Lambert's polygon irradiance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "core/shading/rectangle_light_sampler.h"
@@ -118,6 +120,59 @@ TEST(RectangleLightSamplerTest, BothStrategiesConvergeToLambertAndSolidAngleHasL
     seArea += std::pow(estimateIrradiance(LightSampling::Area, x, 16, 900 + t) - ref, 2);
   }
   EXPECT_LT(seSolid, seArea / 4);
+}
+
+// The sample map is the inverse of the solid-angle CDF: for the point y drawn from u, the part of
+// the rectangle left of y (along edge_u) subtends u.x of the solid angle, and within the strip
+// through y the part below it (along edge_v) holds u.y of the strip's projected extent. Checked in
+// long double with the closed form Omega([a,b] x [c,d]) = F(b,d) - F(a,d) - F(b,c) + F(a,c),
+// F(x,y) = atan(x y / (z sqrt(x^2 + y^2 + z^2))), over random lights, points and u, for solid
+// angles from 1e-3 sr (double-precision path) to nearly 2 pi (single-precision path), less the
+// rounding of y to float.
+long double cornerF(long double x, long double y, long double z) {
+  return std::atan(x * y / (z * std::sqrt(x * x + y * y + z * z)));
+}
+
+TEST(RectangleLightSamplerTest, SamplesInvertTheSolidAngleCdf) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> U(0.0f, 0.99999994f), S(0.2f, 3.0f), P(-4.0f, 4.0f), H(0.01f, 60.0f);
+  double worst[2] = {0, 0};  // by path: [0] Omega < 0.05 (double), [1] Omega >= 0.05 (float)
+  int configs[2] = {0, 0};
+  for (int c = 0; c < 20000; ++c) {
+    const float lu = S(rng), lv = S(rng), h = H(rng);
+    const Rectangle light({-0.5f * lu, h, -0.5f * lv}, {lu, 0, 0}, {0, 0, lv});  // emits to -y
+    const Vec3 x(P(rng), 0.0f, P(rng));
+    const RectangleLightSampler s(light, true, x, LightSampling::SolidAngle);
+    if (!s.usesSolidAngle()) continue;
+    const int path = s.solidAngle() >= 0.05 ? 1 : 0;
+    ++configs[path];
+    // Local frame: u along +x, v along +z, the light at height z = h above x.
+    const long double x0 = light.corner().x - x.x, y0 = light.corner().z - x.z, z = h;
+    const long double x1 = x0 + lu, y1 = y0 + lv;
+    const long double omega = cornerF(x1, y1, z) - cornerF(x0, y1, z) - cornerF(x1, y0, z) + cornerF(x0, y0, z);
+    for (int k = 0; k < 8; ++k) {
+      const Vec2 u(U(rng), U(rng));
+      Vec3 y;
+      float w;
+      ASSERT_TRUE(s.sample(u, y, w));
+      const long double xs = std::clamp<long double>((long double)y.x - x.x, x0, x1);
+      const long double ys = std::clamp<long double>((long double)y.z - x.z, y0, y1);
+      const long double left = cornerF(xs, y1, z) - cornerF(x0, y1, z) - cornerF(xs, y0, z) + cornerF(x0, y0, z);
+      const long double d = std::sqrt(xs * xs + z * z);
+      auto hgt = [&](long double t) { return t / std::sqrt(d * d + t * t); };
+      const long double below = (hgt(ys) - hgt(y0)) / (hgt(y1) - hgt(y0));
+      // y is rounded to float: allow for its rounding, relative to the light's size.
+      const long double slack = 4e-7L * (std::fabs(x.x) + std::fabs(x.z) + h + lu + lv) / std::min(lu, lv);
+      const double err = double(std::max(std::fabs(left / omega - u.x), std::fabs(below - u.y)) - slack);
+      worst[path] = std::max(worst[path], err);
+    }
+  }
+  ASSERT_GT(configs[0], 100);
+  ASSERT_GT(configs[1], 100);
+  // Measured: 3e-7 and 1.6e-5; a stratum of 4096 samples along one axis is 2.4e-4 wide.
+  EXPECT_LT(worst[0], 2e-6) << "double path, " << configs[0] << " configurations";
+  EXPECT_LT(worst[1], 6e-5) << "float path, " << configs[1] << " configurations";
+  std::printf("worst CDF error: double path %.2e (%d), float path %.2e (%d)\n", worst[0], configs[0], worst[1], configs[1]);
 }
 
 TEST(RectangleLightSamplerTest, FallbacksAndSides) {
