@@ -55,7 +55,11 @@ EmbreeScene::EmbreeScene(GeometrySet geometry) : geometry_(std::move(geometry)) 
   attachShapes(geometry_.planes, GeomKind::Planes, false);
   attachShapes(geometry_.rectangles, GeomKind::Rectangles, false);
   attachShapes(geometry_.areaLights, GeomKind::AreaLights, true);
+  const void* groups[] = {&geometry_.spheres, &geometry_.ellipsoids, &geometry_.planes, &geometry_.rectangles,
+                          &geometry_.areaLights};
+  for (const void* g : groups) detail::tsanRelease(g);  // to the bounds callbacks (tsan_annotations.h)
   rtcCommitScene(scene_);
+  for (const void* g : groups) detail::tsanAcquire(g);
 }
 
 EmbreeScene::~EmbreeScene() {

@@ -9,6 +9,7 @@
 
 #include "core/embree/embree_scene.h"
 #include "core/embree/geometry_set.h"
+#include "core/embree/tsan_annotations.h"
 
 namespace specula::detail {
 
@@ -31,6 +32,7 @@ constexpr float kBoundsLimit = 1e17f;
 template <class Shape>
 void shapeBounds(const RTCBoundsFunctionArguments* args) {
   const auto* group = static_cast<const ShapeGroup<Shape>*>(args->geometryUserPtr);
+  tsanAcquire(group);  // runs on a TBB worker during rtcCommitScene (tsan_annotations.h)
   Bounds3 b = group->shapes[args->primID].bounds();
   for (int i = 0; i < 3; ++i) {
     b.lo[i] = std::clamp(b.lo[i], -kBoundsLimit, kBoundsLimit);
@@ -39,6 +41,7 @@ void shapeBounds(const RTCBoundsFunctionArguments* args) {
   RTCBounds* o = args->bounds_o;
   o->lower_x = b.lo.x; o->lower_y = b.lo.y; o->lower_z = b.lo.z;
   o->upper_x = b.hi.x; o->upper_y = b.hi.y; o->upper_z = b.hi.z;
+  tsanRelease(group);
 }
 
 template <class Shape>
