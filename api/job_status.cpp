@@ -61,6 +61,7 @@ nlohmann::json toJson(const JobStatus& s) {
     j["result"] = {{"render_status", s.result->renderStatus}, {"render_seconds", s.result->renderSeconds},
                    {"rays", s.result->rays}, {"samples", s.result->samples}, {"image_bytes", s.result->imageBytes}};
   if (s.error) j["error"] = {{"reason", s.error->reason}, {"message", s.error->message}};
+  if (s.storageError) j["storage_error"] = *s.storageError;
   putTime(j, "created_at", s.createdAt);
   putTime(j, "started_at", s.startedAt);
   putTime(j, "finished_at", s.finishedAt);
@@ -96,6 +97,7 @@ JobStatus jobStatusFromJson(const nlohmann::json& j) {
   }
   if (j.contains("error"))
     s.error = JobError{j.at("error").at("reason").get<std::string>(), j.at("error").at("message").get<std::string>()};
+  if (j.contains("storage_error")) s.storageError = j.at("storage_error").get<std::string>();
   const auto created = getTime(j, "created_at");
   if (!created) throw std::runtime_error("missing created_at");
   s.createdAt = *created;

@@ -41,7 +41,7 @@ struct JobResult {
 
 // Present when the job failed or was canceled. reason is one of: "interrupted" (the server stopped
 // while the job was queued or running), "time_limit" (the server's --job-time-limit),
-// "render_error", "canceled" (a client asked), "client_disconnected" (synchronous render),
+// "render_error", "memory_limit" (the scene's build needed more than --max-scene-memory-mb), "canceled" (a client asked), "client_disconnected" (synchronous render),
 // "shutdown" (the server stopped before the job finished).
 struct JobError {
   std::string reason;
@@ -59,6 +59,7 @@ struct JobStatus {
   std::optional<JobError> error;
   double createdAt = 0;  // unix seconds
   std::optional<double> startedAt, finishedAt;
+  std::optional<std::string> storageError;  // finished, but the store could not save it (why)
 };
 
 nlohmann::json toJson(const JobStatus& status);

@@ -344,7 +344,9 @@ components:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     ShuttingDown:
-      description: shutting-down (the server is draining after SIGTERM).
+      description: >-
+        shutting-down (the server is draining after SIGTERM) or storage-unavailable (with --data-dir,
+        the job could not be recorded on disk: disk full, a file size limit, an I/O error).
       headers:
         Retry-After: {$ref: "#/components/headers/RetryAfter"}
       content:
@@ -404,8 +406,14 @@ components:
           properties:
             reason:
               type: string
-              enum: [interrupted, time_limit, render_error, canceled, client_disconnected, shutdown]
+              enum: [interrupted, time_limit, render_error, memory_limit, canceled, client_disconnected, shutdown]
             message: {type: string}
+        storage_error:
+          type: string
+          description: >-
+            Present when the job finished but its result could not be saved to --data-dir (the
+            message says why, e.g. "File too large"). The result is still served from memory, but
+            a restart reports the job as failed (interrupted).
         created_at: {type: string, format: date-time}
         started_at: {type: string, format: date-time}
         finished_at: {type: string, format: date-time}
@@ -442,6 +450,7 @@ components:
             - https://specula.dev/problems/render-failed
             - https://specula.dev/problems/internal
             - https://specula.dev/problems/shutting-down
+            - https://specula.dev/problems/storage-unavailable
         title: {type: string}
         status: {type: integer}
         detail: {type: string}

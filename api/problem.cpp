@@ -151,5 +151,11 @@ Problem shuttingDown() {
   return p;
 }
 
+Problem storageUnavailable(const std::string& detail) {
+  Problem p = make(503, "storage-unavailable", "Job storage is unavailable", "the job could not be recorded: " + detail);
+  p.retryAfterS = 30;
+  return p;
+}
+
 }  // namespace problems
 }  // namespace specula::api

@@ -46,6 +46,7 @@ Problem queueFull(int retryAfterS);                             // 429
 Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message);  // 500
 Problem internalError(const std::string& detail);               // 500
 Problem shuttingDown();                                         // 503
+Problem storageUnavailable(const std::string& detail);          // 503: the job cannot be recorded in --data-dir
 
 }  // namespace problems
 }  // namespace specula::api

@@ -17,7 +17,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: specula render SCENE.json -o OUT.png|OUT.exr [--spp N] [--threads N] [--seed N]\n"
-    "                      [--assets-dir DIR] [--quiet]\n";
+    "                      [--assets-dir DIR] [--max-scene-memory-mb N] [--quiet]\n";
 
 ImageFormat formatFromName(const std::string& out) {
   std::string ext = std::filesystem::path(out).extension().string();
@@ -47,7 +47,8 @@ int render(const Args& args) {
   if (!quiet) options.onProgress = [&bar](const RenderProgress& p) { bar.update(p); };
 
   const auto buildStart = std::chrono::steady_clock::now();
-  const PreparedScene scene(desc);
+  const size_t memoryCap = size_t(args.integer("--max-scene-memory-mb", 0, 1 << 20).value_or(0)) << 20;
+  const PreparedScene scene(desc, memoryCap);
   const double buildS = std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart).count();
   Renderer renderer(scene, options);
   const RenderStats stats = renderer.run();
@@ -65,7 +66,7 @@ int render(const Args& args) {
 
 int runRender(int argc, char** argv) {
   try {
-    const Args args(argc, argv, 2, {"-o", "--output", "--spp", "--threads", "--seed", "--assets-dir"}, {"--quiet"});
+    const Args args(argc, argv, 2, {"-o", "--output", "--spp", "--threads", "--seed", "--assets-dir", "--max-scene-memory-mb"}, {"--quiet"});
     return render(args);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "specula render: %s\n%s", e.what(), kUsage);

@@ -51,6 +51,8 @@ void submit(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
       return http::sendProblem(res, problems::queueFull(ctx.jobs.retryAfterSeconds()));
     case JobService::Admission::ShuttingDown:
       return http::sendProblem(res, problems::shuttingDown());
+    case JobService::Admission::StorageFailed:
+      return http::sendProblem(res, problems::storageUnavailable(sub.storageError));
   }
 }
 

@@ -46,6 +46,8 @@ void render(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
   const JobService::Submission sub = ctx.jobs.submit(std::move(request.scene), JobOrigin{std::nullopt, request.digest});
   if (sub.admission == JobService::Admission::QueueFull)
     return http::sendProblem(res, problems::queueFull(ctx.jobs.retryAfterSeconds()));
+  if (sub.admission == JobService::Admission::StorageFailed)
+    return http::sendProblem(res, problems::storageUnavailable(sub.storageError));
   if (sub.admission != JobService::Admission::Accepted) return http::sendProblem(res, problems::shuttingDown());
 
   const PeerWatch peer(req);

@@ -151,6 +151,11 @@ ImageBytes Job::image() const {
   return image_;
 }
 
+void Job::noteStorageError(std::string why) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  status_.storageError = std::move(why);
+}
+
 void Job::dropImage() {
   std::lock_guard<std::mutex> lock(mutex_);
   image_.reset();

@@ -70,6 +70,7 @@ class Job {
   std::shared_ptr<const Film> film() const;  // while running
   ImageBytes image() const;                  // when succeeded and kept in memory
   void dropImage();                          // once persisted, the store serves it
+  void noteStorageError(std::string why);    // finished, but could not be persisted
 
  private:
   const std::string id_;

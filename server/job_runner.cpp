@@ -3,16 +3,17 @@
 #include <chrono>
 #include <exception>
 
+#include "core/embree/embree_device.h"
 #include "core/image/image_io.h"
 #include "core/scene/prepared_scene.h"
 
 namespace specula::server {
 namespace {
 
-JobOutcome renderError(const std::string& what) {
+JobOutcome renderError(const std::string& what, const char* reason = "render_error") {
   JobOutcome o;
   o.state = api::JobState::Failed;
-  o.error = api::JobError{"render_error", what};
+  o.error = api::JobError{reason, what};
   return o;
 }
 
@@ -26,7 +27,7 @@ JobOutcome runJob(Job& job, SceneDesc scene, const RunSettings& settings,
            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > settings.timeLimitS;
   };
   try {
-    const PreparedScene prepared(scene);
+    const PreparedScene prepared(scene, settings.maxSceneMemoryBytes);
     if (overTime()) job.requestCancel(CancelReason::TimeLimit);
 
     RenderOptions options;
@@ -52,6 +53,8 @@ JobOutcome runJob(Job& job, SceneDesc scene, const RunSettings& settings,
     o.result = api::JobResult{stats.status == RenderStatus::TimeLimit ? "time_limit" : "completed", stats.seconds,
                               stats.rays, stats.samples, uint64_t(o.image->size())};
     return o;
+  } catch (const SceneMemoryLimitError& e) {
+    return renderError(std::string(e.what()) + ", the server's --max-scene-memory-mb", "memory_limit");
   } catch (const std::exception& e) {
     return renderError(e.what());
   } catch (...) {

@@ -35,7 +35,13 @@ JobService::Submission JobService::submit(SceneDesc scene, JobOrigin origin) {
     }
   }
   // The marker goes down before a worker can see the job (a crash from here on is "interrupted").
-  store_.markSubmitted(*job);
+  try {
+    store_.markSubmitted(*job);
+  } catch (const std::exception& e) {  // disk full, EFBIG, EIO: refuse the job rather than lose it later
+    std::fprintf(stderr, "specula serve: cannot record a new job: %s\n", e.what());
+    metrics_.countStorageError();
+    return {Admission::StorageFailed, nullptr, e.what()};
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   Admission admission = Admission::Accepted;
   if (origin.idempotencyKey && keys_.count(*origin.idempotencyKey)) {
@@ -173,8 +179,10 @@ void JobService::complete(const std::shared_ptr<Job>& job, JobOutcome outcome) {
       if (forgotten) store_.remove(job->id());
       else store_.saveFinished(*job, image);
     } catch (const std::exception& e) {
-      // The job stays available from memory; only a restart would lose it.
+      // The job stays available from memory and says so; a restart reports it as interrupted.
       std::fprintf(stderr, "specula serve: cannot persist job %s: %s\n", job->id().c_str(), e.what());
+      job->noteStorageError(e.what());
+      metrics_.countStorageError();
       return;
     }
   }

@@ -31,10 +31,11 @@ struct ServiceSettings {
 
 class JobService {
  public:
-  enum class Admission { Accepted, Replayed, KeyReused, QueueFull, ShuttingDown };
+  enum class Admission { Accepted, Replayed, KeyReused, QueueFull, ShuttingDown, StorageFailed };
   struct Submission {
     Admission admission;
     std::shared_ptr<Job> job;  // the new job, or the earlier one for Replayed / KeyReused
+    std::string storageError = {};  // StorageFailed: why the job could not be recorded
   };
 
   JobService(ServiceSettings settings, Metrics& metrics);  // reloads stored jobs; throws if the store fails

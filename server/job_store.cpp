@@ -72,20 +72,37 @@ void JobStore::writeAtomic(const fs::path& path, const void* data, size_t size) 
   const fs::path tmp = path.string() + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throwErrno("cannot create", tmp);
+  // A failed write (disk full, EFBIG over RLIMIT_FSIZE, EIO) leaves no partial file behind.
+  auto fail = [&](const char* what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    errno = err;
+    throwErrno(what, tmp);
+  };
   const char* p = static_cast<const char*>(data);
   size_t left = size;
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ::close(fd);
-      throwErrno("cannot write", tmp);
-    }
+    if (n == 0) errno = ENOSPC;
+    if (n <= 0) fail("cannot write");
     p += n;
     left -= size_t(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) throwErrno("cannot flush", tmp);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) throwErrno("cannot rename into", path);
+  if (::fsync(fd) != 0) fail("cannot flush");
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    errno = err;
+    throwErrno("cannot flush", tmp);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    errno = err;
+    throwErrno("cannot rename into", path);
+  }
   // The rename itself must survive a crash too.
   if (const int dfd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
     ::fsync(dfd);

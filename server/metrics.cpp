@@ -39,6 +39,11 @@ void Metrics::addRender(const RenderStats& stats) {
   rays_ += stats.rays;
 }
 
+void Metrics::countStorageError() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++storageErrors_;
+}
+
 void Metrics::countFinished(api::JobState state) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++finished_[state];
@@ -70,6 +75,8 @@ std::string Metrics::exposition(const Gauges& g) const {
   o << "specula_render_seconds_total " << renderSeconds_ << '\n';
   header(o, "specula_rays_traced_total", "counter", "Rays traced (camera, secondary and shadow).");
   o << "specula_rays_traced_total " << rays_ << '\n';
+  header(o, "specula_storage_errors_total", "counter", "Writes to --data-dir that failed (job kept in memory).");
+  o << "specula_storage_errors_total " << storageErrors_ << '\n';
   header(o, "specula_http_requests_total", "counter", "HTTP requests answered, by route pattern and status.");
   for (const auto& [key, n] : requests_)
     o << "specula_http_requests_total{route=\"" << escapeLabel(key.first) << "\",status=\"" << key.second << "\"} " << n

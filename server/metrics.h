@@ -24,6 +24,7 @@ class Metrics {
   void countRequest(const std::string& route, int status);  // route: the pattern, e.g. /v1/jobs/{id}
   void addRender(const RenderStats& stats);
   void countFinished(api::JobState state);
+  void countStorageError();  // a write to --data-dir failed
   std::string exposition(const Gauges& gauges) const;
 
  private:
@@ -32,6 +33,7 @@ class Metrics {
   std::map<api::JobState, uint64_t> finished_;
   double renderSeconds_ = 0;
   uint64_t rays_ = 0;
+  uint64_t storageErrors_ = 0;
 };
 
 }  // namespace specula::server

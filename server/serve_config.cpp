@@ -92,6 +92,8 @@ const Option kOptions[] = {
      [](ServeConfig& c, const Source& s) { c.limits.maxDepth = int(integerIn(s, 0, 1024)); }},
     {"--max-triangles", "SPECULA_MAX_TRIANGLES", "most triangles over all meshes (default 5000000)",
      [](ServeConfig& c, const Source& s) { c.limits.maxTriangles = integerIn(s, 0, 1LL << 32); }},
+    {"--max-scene-memory-mb", "SPECULA_MAX_SCENE_MEMORY_MB", "MiB of Embree memory one scene may build with, 0 = no cap (default 0)",
+     [](ServeConfig& c, const Source& s) { c.maxSceneMemoryMb = int(integerIn(s, 0, 1 << 20)); }},
     {"--job-time-limit", "SPECULA_JOB_TIME_LIMIT", "seconds a job may take before it fails, 0 = none (default 600)",
      [](ServeConfig& c, const Source& s) { c.jobTimeLimitS = secondsAtLeast(s, 0, false); }},
     {"--keep-finished", "SPECULA_KEEP_FINISHED", "seconds a finished job is kept (default 86400)",
@@ -150,7 +152,9 @@ std::string describeConfig(const ServeConfig& c) {
   auto or_ = [](const std::filesystem::path& p, const char* none) { return p.empty() ? std::string(none) : p.string(); };
   return "workers " + std::to_string(c.workers) + " x " + std::to_string(c.threads) + " threads, queue " +
          std::to_string(c.queue) + ", max " + std::to_string(c.limits.maxPixels) + " pixels / " +
-         std::to_string(c.limits.maxSpp) + " spp, job time limit " +
+         std::to_string(c.limits.maxSpp) + " spp" +
+         (c.maxSceneMemoryMb > 0 ? ", scene memory " + std::to_string(c.maxSceneMemoryMb) + " MiB" : std::string()) +
+         ", job time limit " +
          (c.jobTimeLimitS > 0 ? std::to_string(int(c.jobTimeLimitS)) + " s" : std::string("none")) +
          ", assets " + or_(c.assetsDir, "(none)") + ", data " + or_(c.dataDir, "(memory only)") + ", auth " +
          (c.apiToken.empty() ? "off" : "on") + (c.corsOrigin.empty() ? "" : ", CORS " + c.corsOrigin);

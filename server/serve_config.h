@@ -20,6 +20,7 @@ struct ServeConfig {
   int httpThreads = 32;                // --http-threads: connections served at once (SSE and sync renders hold one)
   std::size_t maxBodyBytes = 16u << 20;  // --max-body-bytes
   api::LoadLimits limits = defaultLimits();  // --max-pixels, --max-spp, --max-depth, --max-triangles
+  int maxSceneMemoryMb = 0;            // --max-scene-memory-mb: Embree memory per scene build; 0 = no cap
   double jobTimeLimitS = 600;          // --job-time-limit: hard cap per job; 0 = none
   double keepFinishedS = 24 * 3600;    // --keep-finished: finished jobs are forgotten after this
   double graceS = 20;                  // --grace-seconds: SIGTERM lets running jobs finish this long

@@ -40,6 +40,7 @@ int runServe(int argc, char** argv) {
   sigaddset(&stopSignals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
+  std::signal(SIGXFSZ, SIG_IGN);  // a data dir over RLIMIT_FSIZE fails the write (EFBIG), not the process
 
   server::Metrics metrics;
   std::unique_ptr<server::JobService> jobs;
@@ -47,7 +48,7 @@ int runServe(int argc, char** argv) {
     server::ServiceSettings settings;
     settings.workers = config.workers;
     settings.queue = config.queue;
-    settings.run = {config.threads, config.jobTimeLimitS};
+    settings.run = {config.threads, config.jobTimeLimitS, size_t(config.maxSceneMemoryMb) << 20};
     settings.keepFinishedS = config.keepFinishedS;
     settings.dataDir = config.dataDir;
     jobs = std::make_unique<server::JobService>(settings, metrics);

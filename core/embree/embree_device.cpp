@@ -23,10 +23,32 @@ void onEmbreeError(void*, RTCError code, const char* message) {
 
 }  // namespace
 
-EmbreeDevice::EmbreeDevice(const std::string& config) {
+EmbreeDevice::EmbreeDevice(const std::string& config, size_t memoryCapBytes) : cap_(memoryCapBytes) {
   device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
   if (!device_) throw EmbreeError(std::string("Embree: cannot create device: ") + errorName(rtcGetDeviceError(nullptr)));
   rtcSetDeviceErrorFunction(device_, onEmbreeError, nullptr);
+  if (cap_ > 0) rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeDevice::monitor, this);
+}
+
+// Called from any of Embree's threads, before (post = false) or after (post = true) an allocation
+// (bytes > 0) or a free (bytes < 0). A refused allocation that has not happened yet is not
+// counted; one that has happened is, as Embree frees it later (rtcSetDeviceMemoryMonitorFunction(3)).
+bool EmbreeDevice::monitor(void* self, ssize_t bytes, bool post) {
+  auto* d = static_cast<EmbreeDevice*>(self);
+  if (bytes <= 0) {
+    d->inUse_ += bytes;
+    return true;
+  }
+  const int64_t after = d->inUse_.fetch_add(bytes) + bytes;
+  const bool fits = after <= int64_t(d->cap_);
+  if (!fits) {
+    d->exceeded_ = true;
+    if (!post) d->inUse_ -= bytes;
+    return false;
+  }
+  for (int64_t peak = d->peak_.load(); after > peak && !d->peak_.compare_exchange_weak(peak, after);) {
+  }
+  return true;
 }
 
 EmbreeDevice::~EmbreeDevice() {

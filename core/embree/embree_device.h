@@ -1,6 +1,12 @@
 #pragma once
 // RAII owner of the Embree device. Embree reports errors through a callback; ours throws
 // EmbreeError so a failed build or bad call surfaces as an exception, never as a silent no-op.
+// A device may carry a memory cap: its memory monitor refuses any allocation that would take the
+// device's Embree memory (BVH nodes, primitives, build scratch) over the cap, Embree then fails
+// the call with RTC_ERROR_OUT_OF_MEMORY and capExceeded() says why.
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -13,19 +19,36 @@ class EmbreeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A scene whose build would need more Embree memory than its cap allows.
+class SceneMemoryLimitError : public EmbreeError {
+ public:
+  using EmbreeError::EmbreeError;
+};
+
 class EmbreeDevice {
  public:
-  explicit EmbreeDevice(const std::string& config = "");
+  // memoryCapBytes = 0: no cap (no monitor is installed).
+  explicit EmbreeDevice(const std::string& config = "", size_t memoryCapBytes = 0);
   ~EmbreeDevice();
   EmbreeDevice(const EmbreeDevice&) = delete;
   EmbreeDevice& operator=(const EmbreeDevice&) = delete;
   RTCDevice get() const { return device_; }
 
+  size_t memoryCap() const { return cap_; }
+  int64_t memoryInUse() const { return inUse_.load(); }
+  int64_t memoryPeak() const { return peak_.load(); }
+  bool capExceeded() const { return exceeded_.load(); }  // the monitor has refused an allocation
+
   // One device per process is enough: Embree shares its thread pool and memory monitor.
   static EmbreeDevice& shared();
 
  private:
+  static bool monitor(void* self, ssize_t bytes, bool post);
+
   RTCDevice device_ = nullptr;
+  const size_t cap_;
+  std::atomic<int64_t> inUse_{0}, peak_{0};
+  std::atomic<bool> exceeded_{false};
 };
 
 }  // namespace specula

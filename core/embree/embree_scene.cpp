@@ -1,6 +1,7 @@
 #include "core/embree/embree_scene.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "core/embree/embree_device.h"
@@ -36,9 +37,28 @@ void setRay(RTCRay& r, const Ray& ray, float tmin, float tmax) {
 
 }  // namespace
 
-EmbreeScene::EmbreeScene(GeometrySet geometry) : geometry_(std::move(geometry)) {
-  RTCDevice device = EmbreeDevice::shared().get();
-  scene_ = rtcNewScene(device);
+EmbreeScene::EmbreeScene(GeometrySet geometry, size_t memoryCapBytes) : geometry_(std::move(geometry)) {
+  // The memory monitor is per device and is not told which scene allocates, so a capped scene
+  // gets a device of its own: everything that device counts is this scene's.
+  if (memoryCapBytes > 0) ownDevice_ = std::make_unique<EmbreeDevice>("", memoryCapBytes);
+  device_ = (ownDevice_ ? *ownDevice_ : EmbreeDevice::shared()).get();
+  try {
+    build();
+  } catch (const EmbreeError&) {
+    if (scene_) rtcReleaseScene(asScene(scene_));
+    scene_ = nullptr;
+    if (ownDevice_ && ownDevice_->capExceeded()) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "the scene needs more than %.1f MiB of memory to build (limit %.1f MiB)",
+                    double(memoryCapBytes) / (1 << 20), double(memoryCapBytes) / (1 << 20));
+      throw SceneMemoryLimitError(msg);
+    }
+    throw;
+  }
+}
+
+void EmbreeScene::build() {
+  scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   for (int i = 0; i < int(geometry_.meshes.size()); ++i) {
@@ -65,8 +85,7 @@ EmbreeScene::~EmbreeScene() {
 void EmbreeScene::attachMesh(int meshIndex) {
   const TriangleMesh& mesh = geometry_.meshes[meshIndex];
   if (mesh.indices.empty()) return;
-  RTCDevice device = EmbreeDevice::shared().get();
-  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
   // Shared buffers: Embree reads our arrays in place (Vec3 is 3 packed floats).
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
                              sizeof(Vec3), mesh.positions.size());
@@ -83,8 +102,7 @@ template <class Shape>
 void EmbreeScene::attachShapes(const ShapeGroup<Shape>& group, GeomKind kind, bool skipForShadows) {
   if (group.empty()) return;
   hasUserGeometry_ = hasUserGeometry_ || kind != GeomKind::AreaLights;
-  RTCDevice device = EmbreeDevice::shared().get();
-  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
   rtcSetGeometryUserPrimitiveCount(g, unsigned(group.shapes.size()));
   rtcSetGeometryUserData(g, const_cast<ShapeGroup<Shape>*>(&group));
   rtcSetGeometryBoundsFunction(g, detail::shapeBounds<Shape>, nullptr);

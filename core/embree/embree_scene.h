@@ -4,6 +4,7 @@
 // primitive; surface() rebuilds p, normals, uv and tangents once, for the closest hit.
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/embree/geometry_set.h"
@@ -11,6 +12,7 @@
 #include "core/geometry/surface_hit.h"
 
 struct RTCSceneTy;
+struct RTCDeviceTy;
 
 namespace specula {
 
@@ -27,9 +29,13 @@ struct HitTarget {
   int index;  // object index or light index
 };
 
+class EmbreeDevice;
+
 class EmbreeScene {
  public:
-  explicit EmbreeScene(GeometrySet geometry);
+  // memoryCapBytes > 0: the scene is built on a device of its own whose memory monitor caps the
+  // scene's Embree memory; a build over the cap throws SceneMemoryLimitError. 0: the shared device.
+  explicit EmbreeScene(GeometrySet geometry, size_t memoryCapBytes = 0);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -51,12 +57,15 @@ class EmbreeScene {
     GeomKind kind;
     int mesh = -1;  // index into geometry_.meshes for Mesh
   };
+  void build();  // creates, fills and commits scene_
   void attachMesh(int meshIndex);
   template <class Shape>
   void attachShapes(const ShapeGroup<Shape>& group, GeomKind kind, bool skipForShadows);
 
   GeometrySet geometry_;
   std::vector<GeomInfo> geoms_;  // indexed by Embree geomID
+  std::unique_ptr<EmbreeDevice> ownDevice_;  // with a memory cap; outlives scene_
+  RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* scene_ = nullptr;
   bool hasUserGeometry_ = false;
 };

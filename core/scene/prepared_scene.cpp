@@ -10,7 +10,7 @@ Overloaded(Fs...) -> Overloaded<Fs...>;
 
 }  // namespace
 
-PreparedScene::PreparedScene(const SceneDesc& desc)
+PreparedScene::PreparedScene(const SceneDesc& desc, size_t maxBuildBytes)
     : image_(desc.image),
       settings_(desc.render),
       camera_(desc.camera, desc.image.width, desc.image.height),
@@ -59,7 +59,7 @@ PreparedScene::PreparedScene(const SceneDesc& desc)
                light);
   }
   features_.areaLights = !areaLights_.empty();
-  embree_ = std::make_unique<EmbreeScene>(std::move(geometry));
+  embree_ = std::make_unique<EmbreeScene>(std::move(geometry), maxBuildBytes);
 }
 
 }  // namespace specula

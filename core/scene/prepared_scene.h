@@ -30,7 +30,8 @@ struct SceneFeatures {
 
 class PreparedScene {
  public:
-  explicit PreparedScene(const SceneDesc& desc);
+  // maxBuildBytes > 0 caps the Embree memory of the build (SceneMemoryLimitError past it).
+  explicit PreparedScene(const SceneDesc& desc, size_t maxBuildBytes = 0);
 
   const EmbreeScene& embree() const { return *embree_; }
   const Camera& camera() const { return camera_; }
