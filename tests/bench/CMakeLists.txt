@@ -12,3 +12,11 @@ target_compile_definitions(speed_vs_error PRIVATE SPECULA_SOURCE_DIR="${PROJECT_
 add_executable(embree_baseline embree_baseline.cpp)
 target_link_libraries(embree_baseline PRIVATE specula_api)
 target_compile_definitions(embree_baseline PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Load (issue 7): many connections submitting, polling and canceling against a real server; the
+# same run as the server test ServerLoad.*, with any settings. See README, "Reliability and security".
+add_executable(load_test load_test.cpp ../server/load_client.cpp ../server/server_process.cpp)
+target_link_libraries(load_test PRIVATE specula_api PkgConfig::HTTPLIB)
+target_include_directories(load_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(load_test PRIVATE SPECULA_BINARY="$<TARGET_FILE:specula>")
+add_dependencies(load_test specula)

@@ -47,6 +47,7 @@ class ServerProcess {
   ServerProcess& operator=(const ServerProcess&) = delete;
 
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }  // -1 once it has exited
   const std::filesystem::path& dataDir() const { return dataDir_; }
   std::unique_ptr<httplib::Client> client(std::chrono::seconds readTimeout = std::chrono::seconds(30)) const;
 
