@@ -113,14 +113,31 @@ void Job::progress(const RenderProgress& p) {
   q.fraction = std::max(q.fraction, std::min(1.0, double(q.samplesDone) / double(q.samplesPlanned)));
 }
 
-bool Job::finish(JobOutcome outcome) {
+namespace {
+
+void applyOutcome(api::JobStatus& s, const JobOutcome& o, double at) {
+  s.state = o.state;
+  s.result = o.result;
+  s.error = o.error;
+  s.finishedAt = at;
+  s.queuePosition = 0;
+  if (s.state == JobState::Succeeded) s.progress.fraction = 1.0;
+}
+
+}  // namespace
+
+std::optional<api::JobStatus> Job::terminalStatus(const JobOutcome& outcome, double at) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (api::isTerminal(status_.state)) return std::nullopt;
+  api::JobStatus s = status_;
+  applyOutcome(s, outcome, at);
+  return s;
+}
+
+bool Job::finish(JobOutcome outcome, double at) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (api::isTerminal(status_.state)) return false;
-  status_.state = outcome.state;
-  status_.result = std::move(outcome.result);
-  status_.error = std::move(outcome.error);
-  status_.finishedAt = unixNow();
-  if (status_.state == JobState::Succeeded) status_.progress.fraction = 1.0;
+  applyOutcome(status_, outcome, at);
   image_ = std::move(outcome.image);
   film_.reset();
   scene_.reset();

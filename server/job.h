@@ -60,8 +60,11 @@ class Job {
   std::optional<SceneDesc> start();
   void attachFilm(std::shared_ptr<const Film> film);
   void progress(const RenderProgress& p);
+  // The status finish(outcome, at) would publish; nullopt when the job has already finished.
+  // The service saves it to disk first, so a state a client has seen survives a crash.
+  std::optional<api::JobStatus> terminalStatus(const JobOutcome& outcome, double at) const;
   // Any -> terminal, once (later calls are ignored and return false).
-  bool finish(JobOutcome outcome);
+  bool finish(JobOutcome outcome, double at = unixNow());
 
   // Client side. Returns false when the job had already finished; the first reason wins.
   bool requestCancel(CancelReason why);

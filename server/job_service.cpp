@@ -161,32 +161,36 @@ void JobService::work(const std::shared_ptr<Job>& job) {
 
 void JobService::complete(const std::shared_ptr<Job>& job, JobOutcome outcome) {
   const ImageBytes image = outcome.image;
-  if (!job->finish(std::move(outcome))) return;
-  const api::JobStatus s = job->status();
-  metrics_.countFinished(s.state);
+  std::optional<std::string> storageError;
   {
+    // Saved before it is published: once a client sees a job finished, a crash cannot take it back.
     std::lock_guard<std::mutex> storeLock(storeMutex_);
+    const double at = unixNow();
+    const std::optional<api::JobStatus> s = job->terminalStatus(outcome, at);
+    if (!s) return;  // finished already
     bool forgotten;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       forgotten = !jobs_.count(job->id());
-      if (s.startedAt && s.finishedAt) {
-        const double took = *s.finishedAt - *s.startedAt;
+      if (s->startedAt) {
+        const double took = at - *s->startedAt;
         averageJobS_ = averageJobS_ == 0 ? took : 0.8 * averageJobS_ + 0.2 * took;
       }
     }
     try {
       if (forgotten) store_.remove(job->id());
-      else store_.saveFinished(*job, image);
+      else store_.saveFinished(*s, job->origin(), image);
     } catch (const std::exception& e) {
       // The job stays available from memory and says so; a restart reports it as interrupted.
       std::fprintf(stderr, "specula serve: cannot persist job %s: %s\n", job->id().c_str(), e.what());
-      job->noteStorageError(e.what());
       metrics_.countStorageError();
-      return;
+      storageError = e.what();
+      job->noteStorageError(e.what());
     }
+    job->finish(std::move(outcome), at);
+    metrics_.countFinished(s->state);
   }
-  if (store_.enabled()) job->dropImage();  // served from disk from now on
+  if (store_.enabled() && !storageError) job->dropImage();  // served from disk from now on
 }
 
 void JobService::expireLoop() {

@@ -24,12 +24,12 @@ std::string digestHex(uint64_t d) {
   return buf;
 }
 
-std::string record(const Job& job) {
+std::string record(const api::JobStatus& status, const JobOrigin& origin) {
   nlohmann::json j;
   j["version"] = 1;
-  j["status"] = api::toJson(job.status());
-  j["idempotency_key"] = job.origin().idempotencyKey ? nlohmann::json(*job.origin().idempotencyKey) : nullptr;
-  j["request_digest"] = digestHex(job.origin().digest);
+  j["status"] = api::toJson(status);
+  j["idempotency_key"] = origin.idempotencyKey ? nlohmann::json(*origin.idempotencyKey) : nullptr;
+  j["request_digest"] = digestHex(origin.digest);
   return j.dump();
 }
 
@@ -112,18 +112,17 @@ void JobStore::writeAtomic(const fs::path& path, const void* data, size_t size) 
 
 void JobStore::markSubmitted(const Job& job) {
   if (!enabled()) return;
-  const std::string r = record(job);
+  const std::string r = record(job.status(), job.origin());
   writeAtomic(file(job.id(), kMarker), r.data(), r.size());
 }
 
-void JobStore::saveFinished(const Job& job, const ImageBytes& image) {
+void JobStore::saveFinished(const api::JobStatus& s, const JobOrigin& origin, const ImageBytes& image) {
   if (!enabled()) return;
-  const api::JobStatus s = job.status();
-  if (image) writeAtomic(file(job.id(), s.format == ImageFormat::Exr ? ".exr" : ".png"), image->data(), image->size());
-  const std::string r = record(job);
-  writeAtomic(file(job.id(), kStatus), r.data(), r.size());
+  if (image) writeAtomic(file(s.id, s.format == ImageFormat::Exr ? ".exr" : ".png"), image->data(), image->size());
+  const std::string r = record(s, origin);
+  writeAtomic(file(s.id, kStatus), r.data(), r.size());
   std::error_code ec;
-  fs::remove(file(job.id(), kMarker), ec);
+  fs::remove(file(s.id, kMarker), ec);
 }
 
 void JobStore::remove(const std::string& id) {

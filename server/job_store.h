@@ -25,7 +25,8 @@ class JobStore {
 
   void markSubmitted(const Job& job);
   // Image first, then the status, then the marker goes: a crash in between leaves the marker.
-  void saveFinished(const Job& job, const ImageBytes& image);
+  void saveFinished(const api::JobStatus& status, const JobOrigin& origin, const ImageBytes& image);
+  void saveFinished(const Job& job, const ImageBytes& image) { saveFinished(job.status(), job.origin(), image); }
   void remove(const std::string& id);
   std::optional<std::vector<unsigned char>> readImage(const std::string& id, ImageFormat format) const;
   // Every finished job, interrupted ones first turned into failed and saved. Unreadable files

@@ -38,7 +38,7 @@ std::vector<std::string> filesIn(const fs::path& dir, const std::string& extensi
 
 void writeFile(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
-// A flat n x n grid of 2 n^2 triangles, inline: about 12 MiB of Embree memory at n = 200.
+// A flat n x n grid of 2 n^2 triangles, inline: 8 to 12 MiB of Embree memory at n = 200.
 std::string gridMeshScene(int n) {
   json vertices = json::array(), indices = json::array();
   for (int j = 0; j <= n; ++j)
@@ -196,13 +196,15 @@ void limitFileSize(pid_t pid, rlim_t bytes) {
 TEST(ServerFaults, WritesThatFailGiveClearErrorsAndTheServerKeepsServing) {
   const TempDir data("efbig");
   const fs::path jobsDir = data.path() / "jobs";
-  // The big image's PNG is far over 64 KiB; status records, the small image and the log are under.
-  const std::string big = heavyScene(256, 256, 1), small = backgroundScene(8, 8, 0.25);
+  // The big image's PNG is over 24 KiB (noisy soft shadows); status records, the small image and
+  // the log (the same limit applies to it) stay under.
+  constexpr rlim_t kLimit = 24 << 10;
+  const std::string big = heavyScene(512, 512, 1), small = backgroundScene(8, 8, 0.25);
   std::string unsaved, saved, savedImage;
   {
     ServerProcess server({{}, {}, data.path()});
     auto c = server.client();
-    limitFileSize(server.pid(), 64 << 10);
+    limitFileSize(server.pid(), kLimit);
 
     unsaved = postJob(*c, big)["id"];
     const json s = waitFor(*c, unsaved, isFinished);
@@ -211,7 +213,7 @@ TEST(ServerFaults, WritesThatFailGiveClearErrorsAndTheServerKeepsServing) {
     EXPECT_NE(s["storage_error"].get<std::string>().find("File too large"), std::string::npos) << s.dump();
     const auto image = c->Get("/v1/jobs/" + unsaved + "/image");  // still served, from memory
     ASSERT_EQ(image->status, 200);
-    EXPECT_GT(image->body.size(), size_t(64 << 10));
+    EXPECT_GT(image->body.size(), size_t(kLimit));
     EXPECT_NE(server.log().find("cannot persist job " + unsaved), std::string::npos) << server.log();
     EXPECT_EQ(metric(*c, "specula_storage_errors_total"), 1);
 
