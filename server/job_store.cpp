@@ -24,12 +24,12 @@ std::string digestHex(uint64_t d) {
   return buf;
 }
 
-std::string record(const Job& job) {
+std::string record(const api::JobStatus& status, const JobOrigin& origin) {
   nlohmann::json j;
   j["version"] = 1;
-  j["status"] = api::toJson(job.status());
-  j["idempotency_key"] = job.origin().idempotencyKey ? nlohmann::json(*job.origin().idempotencyKey) : nullptr;
-  j["request_digest"] = digestHex(job.origin().digest);
+  j["status"] = api::toJson(status);
+  j["idempotency_key"] = origin.idempotencyKey ? nlohmann::json(*origin.idempotencyKey) : nullptr;
+  j["request_digest"] = digestHex(origin.digest);
   return j.dump();
 }
 
@@ -72,20 +72,37 @@ void JobStore::writeAtomic(const fs::path& path, const void* data, size_t size) 
   const fs::path tmp = path.string() + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throwErrno("cannot create", tmp);
+  // A failed write (disk full, EFBIG over RLIMIT_FSIZE, EIO) leaves no partial file behind.
+  auto fail = [&](const char* what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    errno = err;
+    throwErrno(what, tmp);
+  };
   const char* p = static_cast<const char*>(data);
   size_t left = size;
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ::close(fd);
-      throwErrno("cannot write", tmp);
-    }
+    if (n == 0) errno = ENOSPC;
+    if (n <= 0) fail("cannot write");
     p += n;
     left -= size_t(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) throwErrno("cannot flush", tmp);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) throwErrno("cannot rename into", path);
+  if (::fsync(fd) != 0) fail("cannot flush");
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    errno = err;
+    throwErrno("cannot flush", tmp);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    errno = err;
+    throwErrno("cannot rename into", path);
+  }
   // The rename itself must survive a crash too.
   if (const int dfd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
     ::fsync(dfd);
@@ -95,18 +112,17 @@ void JobStore::writeAtomic(const fs::path& path, const void* data, size_t size) 
 
 void JobStore::markSubmitted(const Job& job) {
   if (!enabled()) return;
-  const std::string r = record(job);
+  const std::string r = record(job.status(), job.origin());
   writeAtomic(file(job.id(), kMarker), r.data(), r.size());
 }
 
-void JobStore::saveFinished(const Job& job, const ImageBytes& image) {
+void JobStore::saveFinished(const api::JobStatus& s, const JobOrigin& origin, const ImageBytes& image) {
   if (!enabled()) return;
-  const api::JobStatus s = job.status();
-  if (image) writeAtomic(file(job.id(), s.format == ImageFormat::Exr ? ".exr" : ".png"), image->data(), image->size());
-  const std::string r = record(job);
-  writeAtomic(file(job.id(), kStatus), r.data(), r.size());
+  if (image) writeAtomic(file(s.id, s.format == ImageFormat::Exr ? ".exr" : ".png"), image->data(), image->size());
+  const std::string r = record(s, origin);
+  writeAtomic(file(s.id, kStatus), r.data(), r.size());
   std::error_code ec;
-  fs::remove(file(job.id(), kMarker), ec);
+  fs::remove(file(s.id, kMarker), ec);
 }
 
 void JobStore::remove(const std::string& id) {
