@@ -125,6 +125,15 @@ Problem unsupportedMediaType(const std::string& got) {
               "the body must be application/json, got " + (got.empty() ? std::string("no Content-Type") : got));
 }
 
+Problem headersTooLarge(size_t maxFields, size_t maxBytes) {
+  Problem p = make(431, "headers-too-large", "Request header fields too large",
+                   "a request may have at most " + std::to_string(maxFields) + " header fields of " +
+                       std::to_string(maxBytes) + " bytes in all");
+  p.extensions["max_fields"] = maxFields;
+  p.extensions["max_bytes"] = maxBytes;
+  return p;
+}
+
 Problem idempotencyKeyReused(const std::string& jobId) {
   return forJob(make(422, "idempotency-key-reused", "Idempotency key reused",
                      "this Idempotency-Key was already used for a different request body"),

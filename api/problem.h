@@ -41,6 +41,7 @@ Problem jobFinished(const std::string& jobId, const std::string& state);       /
 Problem payloadTooLarge(unsigned long long limitBytes);         // 413: request body
 Problem imageTooLarge(long long pixels, long long limit);       // 413: width x height over the limit
 Problem unsupportedMediaType(const std::string& got);           // 415
+Problem headersTooLarge(size_t maxFields, size_t maxBytes);     // 431
 Problem idempotencyKeyReused(const std::string& jobId);         // 422
 Problem queueFull(int retryAfterS);                             // 429
 Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message);  // 500

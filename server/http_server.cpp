@@ -7,6 +7,8 @@
 
 #include "server/access_log.h"
 #include "server/http_util.h"
+#include "server/peer_socket.h"
+#include "server/request_framing.h"
 
 namespace specula::server {
 namespace {
@@ -29,7 +31,10 @@ struct RouteMatcher {
 // limit to a chunked body. Here a request without Content-Length or Transfer-Encoding has no body
 // (RFC 9112, 6.3), and a body over the limit, chunked or not, is answered with 413. The excess is
 // read and dropped (up to kDrainBytes), so that the connection can carry the next request.
-constexpr size_t kDrainBytes = 4u << 20;
+
+// Set by the handler of a request whose connection must end after its response; the logger, which
+// httplib calls on the same thread once the response is written, acts on it.
+thread_local bool tCloseAfterResponse = false;
 
 httplib::Server::HandlerWithContentReader withDeclaredBody(httplib::Server::Handler handler, size_t limit) {
   return [handler = std::move(handler), limit](const httplib::Request& req, httplib::Response& res,
@@ -44,6 +49,7 @@ httplib::Server::HandlerWithContentReader withDeclaredBody(httplib::Server::Hand
     });
     if (!ok || received > limit) {  // the error handler writes the problem document
       res.status = received > limit || res.status == 413 ? 413 : 400;
+      if (!ok) tCloseAfterResponse = true;  // where the body ends is unknown: nothing can follow it
       return;
     }
     handler(withBody, res);
@@ -117,6 +123,13 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
 
   svr.set_pre_routing_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
     markRequestStart();
+    if (auto problem = framingProblem(req, config.maxBodyBytes)) {
+      // The body, if any, cannot be told from a next request: the connection ends after the answer.
+      http::sendProblem(res, *problem);
+      if (req.get_header_value("Connection") != "close") res.set_header("Connection", "close");
+      tCloseAfterResponse = true;
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (!config.corsOrigin.empty()) {
       setCorsHeaders(res, config.corsOrigin);
       if (req.method == "OPTIONS") {  // preflight: answered before auth, as browsers send no token
@@ -135,7 +148,11 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
     return httplib::Server::HandlerResponse::Unhandled;
   });
   svr.set_error_handler([&config](const httplib::Request& req, httplib::Response& res) {
-    if (res.body.empty() && !res.content_length_) http::sendProblem(res, problemForBareError(req, res.status, config));
+    if (res.body.empty() && !res.content_length_) {
+      http::sendProblem(res, problemForBareError(req, res.status, config));
+      // httplib's own 400 and 414: a request it could not parse or read; the stream is lost.
+      if (res.status == 400 || res.status == 414) tCloseAfterResponse = true;
+    }
   });
   svr.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "unknown error";
@@ -152,6 +169,10 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
     const std::string label = route ? route->label : "unmatched";
     ctx.metrics.countRequest(label, res.status);
     logAccess(req, res, label);
+    // The logger runs after the response is written (a closed read side would stop httplib from
+    // writing it): the keep-alive loop now reads end-of-stream and closes the connection.
+    if (tCloseAfterResponse) PeerWatch(req).stopReading();
+    tCloseAfterResponse = false;
   });
 
   svr.set_payload_max_length(config.maxBodyBytes);

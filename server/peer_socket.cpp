@@ -65,4 +65,8 @@ bool PeerWatch::closed() const {
   return n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR;
 }
 
+void PeerWatch::stopReading() const {
+  if (fd_ >= 0) shutdown(fd_, SHUT_RD);
+}
+
 }  // namespace specula::server

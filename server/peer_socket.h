@@ -16,6 +16,9 @@ class PeerWatch {
   bool found() const { return fd_ >= 0; }
   // True once the peer closed or reset the connection. Never true when the socket was not found.
   bool closed() const;
+  // Ends the request stream after the response (shutdown of the read side): httplib 0.11 has no
+  // other way for a handler to close a keep-alive connection whose remaining bytes can't be framed.
+  void stopReading() const;
 
  private:
   int fd_ = -1;

@@ -23,3 +23,16 @@ specula_test_folder(server_tests server)
 target_link_libraries(server_tests PRIVATE PkgConfig::HTTPLIB)
 add_dependencies(server_tests specula)
 add_subdirectory(bench)
+
+# The hostile-input corpus (tests/server/hostile/): one server for the whole program, so it is one
+# ctest, not one per case (gtest prints every case, its expected and received answer).
+file(GLOB hostile_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/hostile/*.cpp)
+add_executable(server_hostile_tests ${hostile_sources} server/server_process.cpp server/api_helpers.cpp)
+target_link_libraries(server_hostile_tests PRIVATE specula_api PkgConfig::HTTPLIB GTest::gtest GTest::gtest_main)
+target_include_directories(server_hostile_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(server_hostile_tests PRIVATE
+  SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SPECULA_BINARY="$<TARGET_FILE:specula>")
+add_dependencies(server_hostile_tests specula)
+add_test(NAME server_hostile_corpus COMMAND server_hostile_tests)
+set_tests_properties(server_hostile_corpus PROPERTIES LABELS server TIMEOUT 300)
