@@ -16,6 +16,14 @@ info:
     URIs listed under components.schemas.Problem. When the server runs with an API token, every
     /v1 route except this document needs `Authorization: Bearer <token>`; /healthz, /readyz and
     /metrics never do.
+
+    Requests are framed strictly (RFC 9112): a Content-Length of anything but digits, several
+    different Content-Length values, a Transfer-Encoding other than "chunked" or beside a
+    Content-Length, and a body on GET, HEAD or OPTIONS are answered 400 invalid-parameter; more
+    than 100 header fields or 64 KiB of them 431 headers-too-large; a request line over 8192
+    bytes 414 uri-too-long; a body declared more than 4 MiB over --max-body-bytes 413 at once
+    (one less over it is read and dropped, so that the client sees the 413). After such an
+    answer the server closes the connection. A connection that sends nothing for 5 s is closed.
 servers:
   - url: http://localhost:8080
 security:
@@ -437,6 +445,8 @@ components:
             - https://specula.dev/problems/payload-too-large
             - https://specula.dev/problems/image-too-large
             - https://specula.dev/problems/unsupported-media-type
+            - https://specula.dev/problems/uri-too-long
+            - https://specula.dev/problems/headers-too-large
             - https://specula.dev/problems/idempotency-key-reused
             - https://specula.dev/problems/queue-full
             - https://specula.dev/problems/render-failed

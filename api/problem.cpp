@@ -134,6 +134,10 @@ Problem headersTooLarge(size_t maxFields, size_t maxBytes) {
   return p;
 }
 
+Problem uriTooLong() {
+  return make(414, "uri-too-long", "Request target too long", "the request line is longer than 8192 bytes");
+}
+
 Problem idempotencyKeyReused(const std::string& jobId) {
   return forJob(make(422, "idempotency-key-reused", "Idempotency key reused",
                      "this Idempotency-Key was already used for a different request body"),

@@ -42,6 +42,7 @@ Problem payloadTooLarge(unsigned long long limitBytes);         // 413: request 
 Problem imageTooLarge(long long pixels, long long limit);       // 413: width x height over the limit
 Problem unsupportedMediaType(const std::string& got);           // 415
 Problem headersTooLarge(size_t maxFields, size_t maxBytes);     // 431
+Problem uriTooLong();                                           // 414
 Problem idempotencyKeyReused(const std::string& jobId);         // 422
 Problem queueFull(int retryAfterS);                             // 429
 Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message);  // 500

@@ -96,6 +96,7 @@ api::Problem problemForBareError(const httplib::Request& req, int status, const 
   switch (status) {
     case 404: return problems::notFound("no route for " + req.method + " " + req.path);
     case 413: return problems::payloadTooLarge(config.maxBodyBytes);
+    case 414: return problems::uriTooLong();
     case 400: return problems::invalidParameter("the request is malformed");
     default: {
       api::Problem p;

@@ -40,7 +40,7 @@ std::vector<HostileCase> rawCases() {
   c.push_back(raw("NulInRequestTarget", std::string("GET /healthz\0x HTTP/1.1\r\n", 25) + close + "\r\n", 400,
                   "invalid-parameter"));
   c.push_back(raw("BareLineFeeds", "GET /healthz HTTP/1.1\nConnection: close\n\n", 400, "invalid-parameter"));
-  c.push_back(raw("UriOf20kChars", "GET /" + std::string(20'000, 'a') + " HTTP/1.1\r\n" + close + "\r\n", 414, ""));
+  c.push_back(raw("UriOf20kChars", "GET /" + std::string(20'000, 'a') + " HTTP/1.1\r\n" + close + "\r\n", 414, "uri-too-long"));
   c.push_back(raw("HeaderOf20kChars", "GET /healthz HTTP/1.1\r\nX-Big: " + std::string(20'000, 'a') + "\r\n" + close + "\r\n",
                   400, "invalid-parameter"));
   {

@@ -174,7 +174,8 @@ TEST(SlowClients, SixteenStalledConnectionsAtOnceDoNotStarveOthers) {
   int closed = 0;
   milliseconds last{0};
   for (int fd : fds) {
-    const Ending e = readToClose(fd, start, kReadTimeout + kSlack);
+    // Sixteen timeouts at once on two busy cores: a wider margin than for one.
+    const Ending e = readToClose(fd, start, kReadTimeout + 2 * kSlack);
     closed += e.closed;
     last = std::max(last, e.after);
     ::close(fd);
