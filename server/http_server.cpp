@@ -15,6 +15,10 @@ namespace {
 
 namespace problems = api::problems;
 
+// Set while handling a request whose connection must end after its response; the logger, which
+// httplib calls on the same thread once the response is written, acts on it.
+thread_local bool tCloseAfterResponse = false;
+
 struct RouteMatcher {
   std::vector<std::pair<std::regex, const Route*>> patterns;  // one per distinct pattern
   std::vector<Route> routes;
@@ -31,11 +35,6 @@ struct RouteMatcher {
 // limit to a chunked body. Here a request without Content-Length or Transfer-Encoding has no body
 // (RFC 9112, 6.3), and a body over the limit, chunked or not, is answered with 413. The excess is
 // read and dropped (up to kDrainBytes), so that the connection can carry the next request.
-
-// Set by the handler of a request whose connection must end after its response; the logger, which
-// httplib calls on the same thread once the response is written, acts on it.
-thread_local bool tCloseAfterResponse = false;
-
 httplib::Server::HandlerWithContentReader withDeclaredBody(httplib::Server::Handler handler, size_t limit) {
   return [handler = std::move(handler), limit](const httplib::Request& req, httplib::Response& res,
                                                const httplib::ContentReader& reader) {
@@ -124,6 +123,7 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
 
   svr.set_pre_routing_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
     markRequestStart();
+    tCloseAfterResponse = false;  // should a response before this one have gone unlogged
     if (auto problem = framingProblem(req, config.maxBodyBytes)) {
       // The body, if any, cannot be told from a next request: the connection ends after the answer.
       http::sendProblem(res, *problem);

@@ -37,11 +37,12 @@ std::optional<api::Problem> framingProblem(const httplib::Request& req, size_t m
     if (v != length) return problems::invalidParameter("the request has several different Content-Length values");
   }
   // Declared far too large: answered before a byte of it is read (19 digits fit 64 bits).
-  if (lengths && (length.size() > 19 || std::stoull(length) > maxBodyBytes + kDrainBytes))
+  const std::string digits = lengths ? length.substr(std::min(length.find_first_not_of('0'), length.size() - 1)) : "";
+  if (lengths && (digits.size() > 19 || std::stoull(digits) > maxBodyBytes + kDrainBytes))
     return problems::payloadTooLarge(maxBodyBytes);
   // httplib 0.11 leaves the body of a GET unread, to be parsed as the next request: refused.
   const bool bodiless = req.method == "GET" || req.method == "HEAD" || req.method == "OPTIONS";
-  if (bodiless && (req.has_header("Transfer-Encoding") || (lengths && length.find_first_not_of('0') != std::string::npos)))
+  if (bodiless && (req.has_header("Transfer-Encoding") || (lengths && digits != "0")))
     return problems::invalidParameter("a " + req.method + " request must not have a body");
   if (req.has_header("Transfer-Encoding")) {
     if (req.get_header_value_count("Transfer-Encoding") != 1 ||
