@@ -75,6 +75,30 @@ bool namesPointer(const json& problem, const std::string& pointer) {
 
 std::string shown(const std::string& body) { return body.size() > 600 ? body.substr(0, 600) + "..." : body; }
 
+// The message for a path out of the asset folder is the same whether or not the file exists there:
+// the server is no oracle for the rest of the file system.
+TEST(HostileAssets, ErrorsDoNotRevealWhetherAFileOutsideExists) {
+  HostileEnvironment& env = HostileEnvironment::get();
+  auto c = env.client();
+  auto message = [&](const std::string& file) {
+    json s = validScene();
+    s["textures"] = {{"t", {{"type", "image"}, {"file", file}}}};
+    s["objects"][0]["material"]["color"] = "t";
+    const auto res = c->Post("/v1/validate", s.dump(), "application/json");
+    if (!res || res->status != 400) return std::string("no 400");
+    std::string m = json::parse(res->body)["errors"][0].value("message", "");
+    const size_t at = m.find(file);
+    return at == std::string::npos ? m : m.replace(at, file.size(), "NAME");
+  };
+  const std::pair<const char*, const char*> pairs[] = {{"../secret.txt", "../no-such-file.txt"},
+                                                       {"link_to_outside/secret.txt", "link_to_outside/nothing.txt"},
+                                                       {"../outside", "../no-such-folder"}};
+  for (const auto& [existing, missing] : pairs) {
+    EXPECT_EQ(message(existing), message(missing)) << existing << " / " << missing;
+    EXPECT_NE(message(existing).find("leaves the asset root"), std::string::npos) << message(existing);
+  }
+}
+
 class HostileCorpus : public ::testing::TestWithParam<HostileCase> {};
 
 TEST_P(HostileCorpus, GetsItsProblemDocument) {
