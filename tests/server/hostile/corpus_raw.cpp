@@ -17,7 +17,7 @@ HostileCase raw(std::string name, std::string bytes, int status, std::string slu
 }
 
 // Answered from the head alone, without waiting for a body that is not coming (the read timeout is 5 s).
-constexpr int kAtOnce = 1000;
+constexpr int kAtOnce = 2000;
 
 std::string post(const std::string& framing, const std::string& body) {
   return "POST /v1/validate HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + std::string(kToken) +

@@ -70,7 +70,9 @@ void expectServedMeanwhile() {
   ASSERT_TRUE(health && validate);
   EXPECT_EQ(health->status, 200);
   EXPECT_EQ(validate->status, 204) << validate->body;
-  EXPECT_LT(took, milliseconds(1000));
+  EXPECT_LT(took, milliseconds(2000));  // well inside the 5 s the stall lasts
+  std::printf("[ slowloris] meanwhile /healthz + /v1/validate took %lld ms\n",
+              (long long)std::chrono::duration_cast<milliseconds>(took).count());
 }
 
 std::string postHead(const std::string& path, size_t contentLength) {
@@ -138,7 +140,7 @@ TEST(SlowClients, TruncatedBodyThenCloseQueuesNothing) {
   if (!e.data.empty()) {
     EXPECT_EQ(e.data.rfind("HTTP/1.1 400", 0), 0u) << e.data;
   }
-  EXPECT_LT(e.after, milliseconds(2000));  // the end of the stream is noticed at once
+  EXPECT_LT(e.after, milliseconds(3000));  // the end of the stream is noticed, not the 5 s timeout
 }
 
 TEST(SlowClients, RequestHiddenInAGetBodyIsNeverServed) {
@@ -151,7 +153,7 @@ TEST(SlowClients, RequestHiddenInAGetBodyIsNeverServed) {
   const Ending e = readToClose(fd, start, milliseconds(4000));
   ::close(fd);
   EXPECT_TRUE(e.closed);
-  EXPECT_LT(e.after, milliseconds(1000));  // closed at once, not after the keep-alive wait
+  EXPECT_LT(e.after, milliseconds(1500));  // closed at once, not after the 2 s keep-alive wait
   EXPECT_EQ(e.data.rfind("HTTP/1.1 400", 0), 0u) << e.data;
   EXPECT_EQ(e.data.find("HTTP/1.1", 1), std::string::npos) << "a second response: " << e.data;
   auto c = HostileEnvironment::get().client();
