@@ -335,7 +335,7 @@ components:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     TooLarge:
-      description: payload-too-large (body over --max-body-bytes) or image-too-large (pixels over --max-pixels).
+      description: payload-too-large (body over --max-body-bytes), image-too-large (pixels over --max-pixels) or, from POST /v1/render, scene-too-large (its build needs more than --max-scene-memory-mb).
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -452,6 +452,7 @@ components:
             - https://specula.dev/problems/job-finished
             - https://specula.dev/problems/payload-too-large
             - https://specula.dev/problems/image-too-large
+            - https://specula.dev/problems/scene-too-large
             - https://specula.dev/problems/unsupported-media-type
             - https://specula.dev/problems/uri-too-long
             - https://specula.dev/problems/headers-too-large
@@ -466,7 +467,7 @@ components:
         detail: {type: string}
         job_id: {type: string, description: for problems about one job}
         state: {type: string, description: the job's state, for problems about one job}
-        reason: {type: string, description: "render-failed: the job's error reason"}
+        reason: {type: string, description: "render-failed and scene-too-large: the job's error reason"}
         pointer: {type: string, description: JSON Pointer of the offending value}
         limit: {type: integer, description: the limit that was exceeded}
     SceneProblem:

@@ -151,7 +151,9 @@ Problem queueFull(int retryAfterS) {
 }
 
 Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message) {
-  Problem p = forJob(make(500, "render-failed", "Render failed", message), jobId, "");
+  // A scene over the server's build-memory limit is the request's size, not a server fault.
+  Problem p = reason == "memory_limit" ? forJob(make(413, "scene-too-large", "Scene too large to build", message), jobId, "")
+                                       : forJob(make(500, "render-failed", "Render failed", message), jobId, "");
   p.extensions["reason"] = reason;
   return p;
 }

@@ -45,7 +45,8 @@ Problem headersTooLarge(size_t maxFields, size_t maxBytes);     // 431
 Problem uriTooLong();                                           // 414
 Problem idempotencyKeyReused(const std::string& jobId);         // 422
 Problem queueFull(int retryAfterS);                             // 429
-Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message);  // 500
+// 500 render-failed; 413 scene-too-large when the reason is memory_limit (--max-scene-memory-mb).
+Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message);
 Problem internalError(const std::string& detail);               // 500
 Problem shuttingDown();                                         // 503
 Problem storageUnavailable(const std::string& detail);          // 503: the job cannot be recorded in --data-dir

@@ -263,7 +263,8 @@ TEST(ServerFaults, ASceneOverTheMemoryCapFailsCleanlyAndTheNextJobWorks) {
       << s.dump();
   const auto sync = c->Post("/v1/render", big, "application/json");
   ASSERT_TRUE(sync);
-  EXPECT_EQ(sync->status, 500);
+  EXPECT_EQ(sync->status, 413);
+  EXPECT_EQ(json::parse(sync->body)["type"], "https://specula.dev/problems/scene-too-large") << sync->body;
   EXPECT_EQ(json::parse(sync->body)["reason"], "memory_limit") << sync->body;
 
   EXPECT_EQ(c->Get("/healthz")->status, 200);
