@@ -32,7 +32,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 start=$(date +%s)
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" -DSPECULA_FUZZ=ON -DSPECULA_BUILD_TESTS=OFF >/dev/null
 cmake --build "$BUILD_DIR" --parallel "$JOBS" --target "${TARGETS[@]/#/fuzz_}"
 echo "fuzz: built in $(( $(date +%s) - start )) s"
@@ -56,8 +56,12 @@ flags() {
   esac
 }
 
-export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
+# The slow unwinder for allocation stacks (Debian's libraries have no frame pointers), so that the
+# leak suppressions of scripts/lsan.supp (library-internal leaks only) can match; it halves the
+# executions per second of scene_loader.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-fast_unwind_on_malloc=0:malloc_context_size=20:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}
 failed=()
 for t in "${TARGETS[@]}"; do
   bin="$BUILD_DIR/fuzz/fuzz_$t"

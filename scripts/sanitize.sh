@@ -5,9 +5,11 @@
 #         ctest -L 'unit|accuracy|robustness|cli|server'
 #   tsan: -fsanitize=thread into ${TSAN_DIR:-build-tsan}, then the server tests and the tests that
 #         drive the tile scheduler on several threads (renderer control, determinism)
-# Both use -O1 -g, -fno-sanitize-recover=all and -fno-omit-frame-pointer. Reports from every
-# process (test binaries and the `specula` children the cli and server tests start) go to
-# BUILD/sanitizer-reports/; any report fails the run, even when the test it came from passed.
+# Both use -O1 -g1 (line tables for the reports), -fno-sanitize-recover=all and
+# -fno-omit-frame-pointer. Reports from every process (test binaries and the `specula` children
+# the cli and server tests start) go to BUILD/sanitizer-reports/; any report fails the run, even
+# when the test it came from passed. Suppressions, for library-internal findings only:
+# scripts/lsan.supp and scripts/tsan.supp.
 #
 #   scripts/sanitize.sh [asan] [tsan]     (default: both)     CXX=clang++-14 to build with clang
 set -euo pipefail
@@ -23,29 +25,29 @@ CXX=${CXX:-g++}
 configure_and_build() {  # dir sanitize targets...
   local dir=$1 sanitize=$2
   shift 2
-  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DCMAKE_CXX_COMPILER="$CXX" -DSPECULA_SANITIZE="$sanitize" >/dev/null
   cmake --build "$dir" --parallel "$JOBS" ${1:+--target "$@"}
 }
 
-# ctest ARGS... in DIR; fails on a failed test or on any sanitizer report file.
+reset_reports() { rm -rf "$1/sanitizer-reports"; mkdir -p "$1/sanitizer-reports"; }
+
+# Fails if any process wrote a sanitizer report into DIR/sanitizer-reports (printed here).
+check_reports() {  # dir
+  local reports="$1/sanitizer-reports"
+  compgen -G "$reports/*" >/dev/null || return 0
+  echo "sanitize: sanitizer reports in $reports:"
+  for f in "$reports"/*; do
+    echo "----- $f"
+    head -80 "$f"
+  done
+  return 1
+}
+
 run_tests() {  # dir ctest-args...
   local dir=$1
   shift
-  local reports="$dir/sanitizer-reports"
-  rm -rf "$reports"
-  mkdir -p "$reports"
-  local rc=0
-  ctest --test-dir "$dir" --output-on-failure --parallel "$JOBS" --timeout 900 "$@" || rc=$?
-  if compgen -G "$reports/*" >/dev/null; then
-    echo "sanitize: sanitizer reports in $reports:"
-    for f in "$reports"/*; do
-      echo "----- $f"
-      head -80 "$f"
-    done
-    rc=1
-  fi
-  return $rc
+  ctest --test-dir "$dir" --output-on-failure --parallel "$JOBS" --timeout 900 "$@"
 }
 
 failed=()
@@ -61,7 +63,11 @@ for mode in "${MODES[@]}"; do
       export ASAN_OPTIONS="fast_unwind_on_malloc=0:malloc_context_size=20:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$ROOT/$dir/sanitizer-reports/asan"
       export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$ROOT/$dir/sanitizer-reports/ubsan"
       export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
-      run_tests "$dir" -L 'unit|accuracy|robustness|cli|server' || failed+=(asan)
+      reset_reports "$dir"
+      rc=0
+      run_tests "$dir" -L 'unit|accuracy|robustness|cli|server' || rc=1
+      check_reports "$dir" || rc=1
+      [ $rc -eq 0 ] || failed+=(asan)
       unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
       ;;
     tsan)
@@ -69,9 +75,11 @@ for mode in "${MODES[@]}"; do
       configure_and_build "$dir" "thread" specula server_tests accuracy_tests
       echo "sanitize: tsan built in $(( $(date +%s) - start )) s"
       export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp:print_suppressions=0:log_path=$ROOT/$dir/sanitizer-reports/tsan"
+      reset_reports "$dir"
       rc=0
       run_tests "$dir" -L server || rc=1
       run_tests "$dir" -L accuracy -R 'RendererControlTest|DeterminismTest' || rc=1
+      check_reports "$dir" || rc=1
       [ $rc -eq 0 ] || failed+=(tsan)
       unset TSAN_OPTIONS
       ;;
