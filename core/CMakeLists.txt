@@ -5,3 +5,5 @@ target_include_directories(specula_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(specula_core
   PUBLIC embree PkgConfig::OIIO TBB::tbb Threads::Threads
   PRIVATE tinyobjloader::tinyobjloader)
+# sqrt without the errno branch (results are unchanged: IEEE sqrt either way); it is on every ray.
+target_compile_options(specula_core PRIVATE -fno-math-errno)

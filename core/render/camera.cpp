@@ -23,10 +23,4 @@ Camera::Camera(const CameraDesc& desc, int width, int height) {
   focalPixels_ = 0.5f * float(height) / halfH_;
 }
 
-Ray Camera::generate(float px, float py) const {
-  const float sx = (2.0f * px * invW_ - 1.0f) * halfW_;
-  const float sy = (1.0f - 2.0f * py * invH_) * halfH_;
-  return {origin_, normalize(forward_ + right_ * sx + up_ * sy)};
-}
-
 }  // namespace specula

@@ -9,7 +9,12 @@ class Camera {
  public:
   Camera(const CameraDesc& desc, int width, int height);
   // Ray through film position (px, py) in pixels, (0,0) the top-left corner. Unit direction.
-  Ray generate(float px, float py) const;
+  // Inline: it runs for every camera sample.
+  Ray generate(float px, float py) const {
+    const float sx = (2.0f * px * invW_ - 1.0f) * halfW_;
+    const float sy = (1.0f - 2.0f * py * invH_) * halfH_;
+    return {origin_, normalize(forward_ + right_ * sx + up_ * sy)};
+  }
   Vec3 position() const { return origin_; }
   // Focal length in pixels along the vertical axis: the silhouette tests use it.
   float focalPixels() const { return focalPixels_; }

@@ -10,26 +10,37 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <thread>
 #include <vector>
 
 #include "api/scene_loader.h"
-#include "core/math/rng.h"
+#include "core/geometry/ray.h"
+#include "core/render/sampler.h"
+#include "core/shading/shading_normal.h"
 #include "core/render/renderer.h"
 
 namespace {
 
 using namespace specula;
+constexpr float kInf = std::numeric_limits<float>::infinity();
 
 struct Baseline {
   RTCDevice device = rtcNewDevice(nullptr);
   RTCScene scene = rtcNewScene(device);
-  std::vector<int> geomMaterial;
+  struct Mesh {
+    const TriangleMesh* mesh;
+    int material;
+  };
+  std::vector<Mesh> meshes;  // by geomID
   const SceneDesc& desc;
 
+  // The same BVH settings as core/embree/embree_scene.cpp (high quality, robust).
   explicit Baseline(const SceneDesc& d) : desc(d) {
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     for (const ObjectDesc& obj : d.objects) {
       const TriangleMesh& m = std::get<MeshDesc>(obj.shape).mesh;
       RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -47,8 +58,8 @@ struct Baseline {
       rtcCommitGeometry(g);
       const unsigned id = rtcAttachGeometry(scene, g);
       rtcReleaseGeometry(g);
-      if (geomMaterial.size() <= id) geomMaterial.resize(id + 1);
-      geomMaterial[id] = obj.material;
+      if (meshes.size() <= id) meshes.resize(id + 1);
+      meshes[id] = {&m, obj.material};
     }
     rtcCommitScene(scene);
   }
@@ -57,37 +68,61 @@ struct Baseline {
     rtcReleaseDevice(device);
   }
 
-  // Same recursion as the Whitted integrator, for a scene of opaque diffuse/mirror triangles
-  // lit by point lights: trivial shading, the same rays.
+  // Same recursion, same rays as the Whitted integrator for a scene of opaque diffuse/mirror
+  // triangles lit by point lights: the hit point rebuilt from barycentrics with the same error
+  // bound and origin offset, the same interpolated shading normal for mirror rays and the same
+  // light-facing tests, so both trace exactly the same rays (the counts are compared). Shading
+  // is trivial: grey Lambert, no BRDF, no textures, no sample clamping.
   float trace(Vec3 o, Vec3 d, int depth, float weight, uint64_t& rays) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
+    if (depth == 0) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit rh;
-    rh.ray = {o.x, o.y, o.z, 0.0f, d.x, d.y, d.z, 0.0f, 1e30f, 0xffffffffu, 0, 0};
+    rh.ray = {o.x, o.y, o.z, 0.0f, d.x, d.y, d.z, 0.0f, kInf, 0xffffffffu, 0, 0};
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene, &ctx, &rh);
     ++rays;
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return desc.background.x;
-    const Material& m = desc.materials[geomMaterial[rh.hit.geomID]];
-    const Vec3 p = o + d * rh.ray.tfar;
-    Vec3 n = normalize(Vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
-    if (dot(n, d) > 0) n = -n;
+    rtcInitIntersectContext(&ctx);
+    const Mesh& mesh = meshes[rh.hit.geomID];
+    const Material& m = desc.materials[mesh.material];
+    const auto& tri = mesh.mesh->indices[rh.hit.primID];
+    const auto& pos = mesh.mesh->positions;
+    const float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1.0f - b1 - b2;
+    const Vec3 q0 = pos[tri[0]] * b0, q1 = pos[tri[1]] * b1, q2 = pos[tri[2]] * b2;
+    const Vec3 p = q0 + q1 + q2;
+    const Vec3 pErr = (abs(q0) + abs(q1) + abs(q2)) * gammaBound(7);
+    const Vec3 ng = normalize(cross(pos[tri[1]] - pos[tri[0]], pos[tri[2]] - pos[tri[0]]));
+    Vec3 ns = ng;
+    if (!mesh.mesh->normals.empty()) {
+      const auto& nr = mesh.mesh->normals;
+      ns = normalize(nr[tri[0]] * b0 + nr[tri[1]] * b1 + nr[tri[2]] * b2);
+      if (dot(ns, ng) < 0.0f) ns = -ns;
+    }
+    const bool outside = dot(d, ng) <= 0.0f;
+    const Vec3 ngF = outside ? ng : -ng, wo = -d;
+    Vec3 nsF = outside ? ns : -ns;
+    if (nsF != ngF) nsF = ensureValidReflection(ngF, wo, nsF);
     float L = 0;
-    const Vec3 po = p + n * (1e-4f * (1.0f + maxComponent(abs(p))));
     if (1.0f - m.reflect > 0) {
       for (const LightDesc& ld : desc.lights) {
-        const auto& pl = std::get<PointLightDesc>(ld);
-        const Vec3 toL = pl.position - po;
-        const float cosT = dot(n, toL);
-        if (cosT <= 0) continue;
-        RTCRay sr = {po.x, po.y, po.z, 0.0f, toL.x, toL.y, toL.z, 0.0f, 1.0f - 1e-4f, 0xffffffffu, 0, 0};
+        const Vec3 lp = std::get<PointLightDesc>(ld).position;
+        const Vec3 toL = lp - p;
+        const float d2 = lengthSquared(toL);
+        const Vec3 wi = toL / std::sqrt(d2);
+        const float cosS = dot(nsF, wi);
+        if (cosS <= 0.0f || dot(ngF, wi) <= 0.0f) continue;
+        const Vec3 so = offsetRayOrigin(p, pErr, ng, toL), sd = lp - so;
+        RTCRay sr = {so.x, so.y, so.z, 0.0f, sd.x, sd.y, sd.z, 0.0f, 1.0f - 1e-4f, 0xffffffffu, 0, 0};
         rtcOccluded1(scene, &ctx, &sr);
         ++rays;
-        if (sr.tfar >= 0) L += m.color.constant.x * cosT / (lengthSquared(toL) * length(toL));
+        if (sr.tfar >= 0) L += m.color.constant.x * cosS / d2;
       }
     }
-    if (m.reflect > 0 && depth < desc.render.maxDepth && weight * m.reflect >= desc.render.minWeight)
-      L += m.reflect * trace(po, d - n * (2 * dot(d, n)), depth + 1, weight * m.reflect, rays);
+    if (m.reflect > 0 && depth < desc.render.maxDepth && weight * m.reflect >= desc.render.minWeight) {
+      const Vec3 wr = reflect(wo, nsF);
+      L += m.reflect * trace(offsetRayOrigin(p, pErr, ng, wr), wr, depth + 1, weight * m.reflect, rays);
+    }
     return L;
   }
 };
@@ -112,8 +147,11 @@ Measure runBaseline(const SceneDesc& d, int threads) {
       for (int x = 0; x < d.image.width; ++x) {
         float sum = 0;
         for (int s = 0; s < d.render.spp; ++s) {
-          const uint64_t h = hashKey(d.render.seed, uint64_t(y) * d.image.width + x, s, 0);
-          const Ray r = cam.generate(x + toUnitFloat(h), y + toUnitFloat(mix64(h)));
+          // The renderer's pixel positions (so the same camera rays): centre at 1 spp.
+          const PixelSampler ps(d.render.sampler, d.render.seed, uint32_t(y * d.image.width + x), uint32_t(s),
+                                uint32_t(d.render.spp));
+          const Vec2 j = d.render.spp == 1 ? Vec2(0.5f, 0.5f) : ps.pixel2D();
+          const Ray r = cam.generate(float(x) + j.x, float(y) + j.y);
           sum += b.trace(r.o, r.d, 0, 1.0f, rays);
         }
         out[size_t(y) * d.image.width + x] = sum / float(d.render.spp);
@@ -153,23 +191,35 @@ int main(int argc, char** argv) {
     for (const auto& e : fs::directory_iterator(root / "tests/bench/scenes"))
       if (e.path().filename().string().rfind("perf_", 0) == 0) scenes.push_back(e.path());
   std::sort(scenes.begin(), scenes.end());
-  std::printf("%-22s %7s %12s %12s %12s %12s %7s\n", "scene", "threads", "rays", "base Mr/s", "specula Mr/s",
-              "rays ratio", "speed");
+  int reps = 7;
+  if (const char* r = std::getenv("SPECULA_BENCH_REPS")) reps = std::max(1, std::atoi(r));
+  std::printf("%-22s %7s %11s %11s %10s %10s %7s %7s\n", "scene", "threads", "base rays", "specula rays",
+              "base Mr/s", "spec Mr/s", "ratio", "spread");
   for (const auto& file : scenes) {
     const SceneDesc d = api::loadSceneFile(file, root);
     for (int threads : {1, 2}) {
-      std::vector<double> tb, ts;
+      std::vector<double> ratios;
+      std::vector<double> rb, rs;
       Measure b{}, s{};
-      for (int rep = 0; rep < 5; ++rep) {  // interleaved, medians: the machine is noisy
-        b = runBaseline(d, threads);
-        s = runSpecula(d, threads);
-        tb.push_back(b.seconds);
-        ts.push_back(s.seconds);
+      for (int rep = 0; rep < reps; ++rep) {  // interleaved, alternating order; medians: the machine is noisy
+        if (rep & 1) {
+          s = runSpecula(d, threads);
+          b = runBaseline(d, threads);
+        } else {
+          b = runBaseline(d, threads);
+          s = runSpecula(d, threads);
+        }
+        rb.push_back(double(b.rays) / b.seconds / 1e6);
+        rs.push_back(double(s.rays) / s.seconds / 1e6);
+        ratios.push_back(rs.back() / rb.back());
       }
-      const double baseRate = double(b.rays) / median(tb) / 1e6, specRate = double(s.rays) / median(ts) / 1e6;
-      std::printf("%-22s %7d %12llu %12.2f %12.2f %12.4f %6.0f%%\n", file.stem().c_str(), threads,
-                  static_cast<unsigned long long>(s.rays), baseRate, specRate, double(s.rays) / double(b.rays),
-                  100.0 * specRate / baseRate);
+      std::sort(ratios.begin(), ratios.end());
+      // ratio: median of the per-pair ratios (each pair ran back to back); spread: its interquartile range.
+      std::printf("%-22s %7d %11llu %11llu %10.2f %10.2f %6.0f%% %6.0f%%\n", file.stem().c_str(), threads,
+                  static_cast<unsigned long long>(b.rays), static_cast<unsigned long long>(s.rays), median(rb),
+                  median(rs), 100.0 * median(ratios),
+                  100.0 * (ratios[3 * ratios.size() / 4] - ratios[ratios.size() / 4]));
+      if (b.rays != s.rays) std::printf("  warning: the two traced different ray counts\n");
     }
   }
   return 0;

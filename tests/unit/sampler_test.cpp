@@ -2,6 +2,7 @@
 // (seed, pixel, sample, dimension), and estimates of a known integral converge faster when stratified.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -26,6 +27,38 @@ TEST(SamplerTest, JitteredPointsFillDistinctCells) {
     }
     EXPECT_EQ(cells.size(), n) << "one point per cell, n=" << n;
   }
+}
+
+// The straightforward form of jitteredSample (before the per-N grid was cached): the fast path
+// must give the same points bit for bit, so images do not change with the optimisation.
+Vec2 referenceJitteredSample(uint32_t s, uint32_t N, uint32_t p) {
+  const uint32_t m = std::max(1u, uint32_t(std::ceil(std::sqrt(double(N)))));
+  const uint32_t n = (N + m - 1) / m;
+  const uint64_t cells = uint64_t(m) * n;
+  static constexpr uint64_t kPrimes[4] = {2654435761ULL, 2246822519ULL, 3266489917ULL, 668265263ULL};
+  uint64_t a = kPrimes[p & 3u];
+  if (cells % a == 0) a = kPrimes[(p + 1) & 3u];
+  const uint64_t b = (uint64_t(p) * 0x9e3779b97f4a7c15ULL >> 32) % cells;
+  const uint64_t cell = (a % cells * s + b) % cells;
+  const float x = (float(cell % m) + hashToUnit(s, p * 0x967a889bu)) / float(m);
+  const float y = (float(cell / m) + hashToUnit(s, p * 0x368cc8b7u)) / float(n);
+  return {std::min(x, 0x1.fffffep-1f), std::min(y, 0x1.fffffep-1f)};
+}
+
+TEST(SamplerTest, CachedJitterGridMatchesTheDirectFormula) {
+  uint64_t checked = 0;
+  for (uint32_t N : {1u, 2u, 3u, 7u, 16u, 17u, 255u, 256u, 1000u, 65536u, 65537u, 70000u, 1u << 20, 4000000000u}) {
+    for (uint32_t p : {0u, 1u, 2u, 3u, 12345u, 0x9e3779b9u, 0xffffffffu}) {
+      for (uint32_t k = 0; k < 64; ++k) {
+        const uint32_t s = uint32_t((uint64_t(k) * 2654435761ULL) % N);
+        const Vec2 a = jitteredSample(s, N, p), r = referenceJitteredSample(s, N, p);
+        ASSERT_EQ(a.x, r.x) << "N=" << N << " p=" << p << " s=" << s;
+        ASSERT_EQ(a.y, r.y) << "N=" << N << " p=" << p << " s=" << s;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 6000u);
 }
 
 TEST(SamplerTest, SobolFirstDimensionsAreTheKnownSequence) {
