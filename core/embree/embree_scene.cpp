@@ -122,6 +122,40 @@ bool EmbreeScene::intersect(const Ray& ray, float tmin, float tmax, RayKind kind
   return true;
 }
 
+void EmbreeScene::intersectCameraPacket(const Ray* rays, int count, HitRecord* records, bool* hits) const {
+  detail::TraceContext ctx;
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  ctx.kind = RayKind::Camera;
+  RTCRayHit8 rh;
+  alignas(32) int valid[kPacketSize];
+  for (int i = 0; i < kPacketSize; ++i) {
+    const bool use = i < count && traceable(rays[i], 0.0f, std::numeric_limits<float>::infinity());
+    valid[i] = use ? -1 : 0;
+    const Ray& r = rays[i < count ? i : 0];
+    rh.ray.org_x[i] = r.o.x; rh.ray.org_y[i] = r.o.y; rh.ray.org_z[i] = r.o.z;
+    rh.ray.dir_x[i] = r.d.x; rh.ray.dir_y[i] = r.d.y; rh.ray.dir_z[i] = r.d.z;
+    rh.ray.tnear[i] = 0.0f;
+    rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = 0xffffffffu;
+    rh.ray.id[i] = unsigned(i);
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect8(valid, asScene(scene_), &ctx.base, &rh);
+  for (int i = 0; i < count; ++i) {
+    hits[i] = valid[i] != 0 && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    if (!hits[i]) continue;
+    records[i].t = rh.ray.tfar[i];
+    records[i].geomID = rh.hit.geomID[i];
+    records[i].primID = rh.hit.primID[i];
+    records[i].u = rh.hit.u[i];
+    records[i].v = rh.hit.v[i];
+  }
+}
+
 bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax) const {
   if (!traceable(ray, tmin, tmax)) return false;
   detail::TraceContext ctx;

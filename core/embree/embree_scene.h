@@ -36,6 +36,10 @@ class EmbreeScene {
 
   // Closest hit with t in [tmin, tmax]. Shadow rays never see area lights.
   bool intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit) const;
+  // Closest hits of up to kPacketSize camera rays, t in [0, inf), traced as one coherent packet
+  // (rtcIntersect8). hits[i] is false for a miss or an untraceable ray, as intersect() would say.
+  static constexpr int kPacketSize = 8;
+  void intersectCameraPacket(const Ray* rays, int count, HitRecord* records, bool* hits) const;
   // Any hit in [tmin, tmax] (area lights ignored): opaque visibility.
   bool occluded(const Ray& ray, float tmin, float tmax) const;
 

@@ -105,6 +105,62 @@ void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& b
   rays = stats.rays;
 }
 
+void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buf, uint64_t& rays) const {
+  constexpr int kLanes = EmbreeScene::kPacketSize;
+  const Integrator integrator(scene_);
+  const RenderSettings& rs = scene_.settings();
+  const Camera& camera = scene_.camera();
+  TraceStats stats;
+  const uint32_t replicates = honestEstimate() && rs.sampler != SamplerType::Random ? 2 : 1;
+  const int w = tile.x1 - tile.x0;
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    for (int x0 = tile.x0; x0 < tile.x1; x0 += kLanes) {
+      // The active pixels of this row segment; one packet per sample index, so each pixel still
+      // adds its samples in order (the sums match renderTile's bit for bit).
+      int xs[kLanes], lanes = 0;
+      Color sum[kLanes];
+      float odd[kLanes];
+      for (int x = x0; x < std::min(x0 + kLanes, tile.x1); ++x) {
+        const size_t i = size_t(y - tile.y0) * w + (x - tile.x0);
+        if (!active_[size_t(y) * film_.width() + x]) {
+          buf.samples[i] = 0;
+          continue;
+        }
+        sum[lanes] = Color(0.0f);
+        odd[lanes] = 0.0f;
+        xs[lanes++] = x;
+      }
+      if (lanes == 0) continue;
+      for (uint32_t s = pass.first; s < pass.first + pass.count; ++s) {
+        Ray camRays[kLanes];
+        HitRecord recs[kLanes];
+        bool hits[kLanes];
+        for (int l = 0; l < lanes; ++l) {
+          const uint32_t pixel = uint32_t(y) * uint32_t(film_.width()) + uint32_t(xs[l]);
+          const PixelSampler sampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
+          const Vec2 j = rs.spp == 1 ? Vec2(0.5f, 0.5f) : sampler.pixel2D();
+          camRays[l] = camera.generate(float(xs[l]) + j.x, float(y) + j.y);
+        }
+        scene_.embree().intersectCameraPacket(camRays, lanes, recs, hits);
+        for (int l = 0; l < lanes; ++l) {
+          const uint32_t pixel = uint32_t(y) * uint32_t(film_.width()) + uint32_t(xs[l]);
+          const PixelSampler sampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
+          const Color c = finiteSample(integrator.radiance(camRays[l], hits[l] ? &recs[l] : nullptr, sampler, stats));
+          sum[l] += c;
+          if (s & 1u) odd[l] += luminance(c);
+        }
+      }
+      for (int l = 0; l < lanes; ++l) {
+        const size_t i = size_t(y - tile.y0) * w + (xs[l] - tile.x0);
+        buf.sums[i] = sum[l];
+        buf.lumOdd[i] = odd[l];
+        buf.samples[i] = pass.count;
+      }
+    }
+  }
+  rays = stats.rays;
+}
+
 bool Renderer::tileActive(const TileRect& tile) const {
   for (int y = tile.y0; y < tile.y1; ++y)
     for (int x = tile.x0; x < tile.x1; ++x)
@@ -165,7 +221,8 @@ RenderStats Renderer::run() {
         }
         if (!tileActive(tiles_[t])) continue;
         uint64_t rays = 0;
-        renderTile(tiles_[t], pass, buffers, rays);
+        if (options_.cameraPackets) renderTilePackets(tiles_[t], pass, buffers, rays);
+        else renderTile(tiles_[t], pass, buffers, rays);
         film_.addTile(tiles_[t], buffers.sums.data(), buffers.lumOdd.data(), buffers.samples.data());
         int64_t samples = 0;
         for (int k = 0; k < tiles_[t].area(); ++k) samples += buffers.samples[k];

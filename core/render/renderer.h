@@ -38,6 +38,9 @@ struct RenderStats {
 struct RenderOptions {
   int threads = 0;  // 0: one per hardware thread
   int tileSize = 16;
+  // Camera rays of 8 neighbouring pixels traced as one coherent packet (rtcIntersect8) instead of
+  // one by one; see the README's Performance section for when each is faster.
+  bool cameraPackets = true;
   std::function<void(const RenderProgress&)> onProgress;  // called from render threads, serialised
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -56,6 +59,7 @@ class Renderer {
     std::vector<uint32_t> samples;
   };
   void renderTile(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
+  void renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
   bool tileActive(const TileRect& tile) const;
   // After a pass: the error estimate and, when adaptive, which pixels go on. False: all converged.
   bool afterPass(uint32_t samplesSoFar);

@@ -29,13 +29,25 @@ Color Integrator::radiance(const Ray& ray, const PixelSampler& sampler, TraceSta
   return trace(ray, RayKind::Camera, 0, 1.0f, 1, sampler, stats);
 }
 
+Color Integrator::radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler,
+                           TraceStats& stats) const {
+  ++stats.rays;
+  return shade(ray, hit, 0, 1.0f, 1, sampler, stats);
+}
+
 Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
                         const PixelSampler& sampler, TraceStats& stats) const {
-  const EmbreeScene& embree = scene_.embree();
   HitRecord rec;
   ++stats.rays;
-  if (!embree.intersect(ray, 0.0f, kInf, kind, rec)) return scene_.background();
+  const bool hit = scene_.embree().intersect(ray, 0.0f, kInf, kind, rec);
+  return shade(ray, hit ? &rec : nullptr, depth, weight, pathId, sampler, stats);
+}
 
+Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
+                        const PixelSampler& sampler, TraceStats& stats) const {
+  if (!hit) return scene_.background();
+  const EmbreeScene& embree = scene_.embree();
+  const HitRecord& rec = *hit;
   const HitTarget target = embree.target(rec);
   if (target.kind == HitTarget::Kind::AreaLight) {
     const AreaLight& light = scene_.areaLights()[target.index];

@@ -19,10 +19,14 @@ class Integrator {
   explicit Integrator(const PreparedScene& scene) : scene_(scene) {}
   // Radiance along a camera ray.
   Color radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats) const;
+  // The same for a camera ray already traced (in a packet): its closest hit, or null for a miss.
+  Color radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler, TraceStats& stats) const;
 
  private:
   struct Shading;  // the hit being shaded, oriented towards the viewer
   Color trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
+              const PixelSampler& sampler, TraceStats& stats) const;
+  Color shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
               const PixelSampler& sampler, TraceStats& stats) const;
   Color direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats) const;
   // Fraction of light that reaches the shading point from `target` (a point on a light).

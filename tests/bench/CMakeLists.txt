@@ -9,6 +9,12 @@ add_executable(speed_vs_error speed_vs_error.cpp)
 target_link_libraries(speed_vs_error PRIVATE specula_api)
 target_compile_definitions(speed_vs_error PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Scaling tables (issue 8); the quick mode is a smoke test (label bench).
+add_executable(scaling_bench scaling_bench.cpp)
+target_link_libraries(scaling_bench PRIVATE specula_core)
+add_test(NAME scaling_bench_quick COMMAND scaling_bench --quick)
+set_tests_properties(scaling_bench_quick PROPERTIES LABELS bench TIMEOUT 60)
+
 add_executable(embree_baseline embree_baseline.cpp)
 target_link_libraries(embree_baseline PRIVATE specula_api)
 target_compile_definitions(embree_baseline PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -82,13 +82,41 @@ struct Baseline {
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene, &ctx, &rh);
     ++rays;
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return desc.background.x;
+    return shade(d, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, depth, weight, rays);
+  }
+
+  // Camera rays of up to 8 pixels in one coherent rtcIntersect8 packet, then each shaded.
+  void tracePacket(const Ray* r, int count, float* out, uint64_t& rays) const {
+    RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    const Mesh& mesh = meshes[rh.hit.geomID];
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCRayHit8 rh;
+    alignas(32) int valid[8];
+    for (int i = 0; i < 8; ++i) {
+      const Ray& ri = r[i < count ? i : 0];
+      valid[i] = i < count ? -1 : 0;
+      rh.ray.org_x[i] = ri.o.x; rh.ray.org_y[i] = ri.o.y; rh.ray.org_z[i] = ri.o.z;
+      rh.ray.dir_x[i] = ri.d.x; rh.ray.dir_y[i] = ri.d.y; rh.ray.dir_z[i] = ri.d.z;
+      rh.ray.tnear[i] = 0.0f; rh.ray.tfar[i] = kInf; rh.ray.time[i] = 0.0f;
+      rh.ray.mask[i] = 0xffffffffu; rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, scene, &ctx, &rh);
+    rays += unsigned(count);
+    for (int i = 0; i < count; ++i)
+      out[i] = shade(r[i].d, rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i], 0, 1.0f, rays);
+  }
+
+  float shade(Vec3 d, unsigned geomID, unsigned primID, float b1, float b2, int depth, float weight,
+              uint64_t& rays) const {
+    if (geomID == RTC_INVALID_GEOMETRY_ID) return desc.background.x;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    const Mesh& mesh = meshes[geomID];
     const Material& m = desc.materials[mesh.material];
-    const auto& tri = mesh.mesh->indices[rh.hit.primID];
+    const auto& tri = mesh.mesh->indices[primID];
     const auto& pos = mesh.mesh->positions;
-    const float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1.0f - b1 - b2;
+    const float b0 = 1.0f - b1 - b2;
     const Vec3 q0 = pos[tri[0]] * b0, q1 = pos[tri[1]] * b1, q2 = pos[tri[2]] * b2;
     const Vec3 p = q0 + q1 + q2;
     const Vec3 pErr = (abs(q0) + abs(q1) + abs(q2)) * gammaBound(7);
@@ -132,7 +160,7 @@ struct Measure {
   uint64_t rays;
 };
 
-Measure runBaseline(const SceneDesc& d, int threads) {
+Measure runBaseline(const SceneDesc& d, int threads, bool packets) {
   const Baseline b(d);
   const Camera cam(d.camera, d.image.width, d.image.height);
   std::atomic<int> nextRow{0};
@@ -144,7 +172,23 @@ Measure runBaseline(const SceneDesc& d, int threads) {
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
     uint64_t rays = 0;
     for (int y; (y = nextRow.fetch_add(1)) < d.image.height;) {
-      for (int x = 0; x < d.image.width; ++x) {
+      for (int x0 = 0; packets && x0 < d.image.width; x0 += 8) {
+        const int count = std::min(8, d.image.width - x0);
+        float sum[8] = {}, L[8];
+        for (int s = 0; s < d.render.spp; ++s) {
+          Ray r[8];
+          for (int k = 0; k < count; ++k) {
+            const PixelSampler ps(d.render.sampler, d.render.seed, uint32_t(y * d.image.width + x0 + k),
+                                  uint32_t(s), uint32_t(d.render.spp));
+            const Vec2 j = d.render.spp == 1 ? Vec2(0.5f, 0.5f) : ps.pixel2D();
+            r[k] = cam.generate(float(x0 + k) + j.x, float(y) + j.y);
+          }
+          b.tracePacket(r, count, L, rays);
+          for (int k = 0; k < count; ++k) sum[k] += L[k];
+        }
+        for (int k = 0; k < count; ++k) out[size_t(y) * d.image.width + x0 + k] = sum[k] / float(d.render.spp);
+      }
+      for (int x = 0; !packets && x < d.image.width; ++x) {
         float sum = 0;
         for (int s = 0; s < d.render.spp; ++s) {
           // The renderer's pixel positions (so the same camera rays): centre at 1 spp.
@@ -166,10 +210,11 @@ Measure runBaseline(const SceneDesc& d, int threads) {
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), total.load()};
 }
 
-Measure runSpecula(const SceneDesc& d, int threads) {
+Measure runSpecula(const SceneDesc& d, int threads, bool packets) {
   const PreparedScene scene(d);
   RenderOptions opt;
   opt.threads = threads;
+  opt.cameraPackets = packets;
   Renderer r(scene, opt);
   const RenderStats st = r.run();
   return {st.seconds, st.rays};
@@ -193,33 +238,33 @@ int main(int argc, char** argv) {
   std::sort(scenes.begin(), scenes.end());
   int reps = 7;
   if (const char* r = std::getenv("SPECULA_BENCH_REPS")) reps = std::max(1, std::atoi(r));
-  std::printf("%-22s %7s %11s %11s %10s %10s %7s %7s\n", "scene", "threads", "base rays", "specula rays",
-              "base Mr/s", "spec Mr/s", "ratio", "spread");
+  // Four runs per repetition, in rotating order: the baseline and Specula, each with camera rays
+  // one by one and as coherent packets of 8. Ratios are per repetition (runs back to back) of
+  // Specula's faster path to the baseline's faster path, then the median over repetitions.
+  std::printf("%-22s %3s %10s %10s %8s %8s %8s %8s %6s %6s\n", "scene", "thr", "base rays", "spec rays",
+              "base1", "base8", "spec1", "spec8", "ratio", "spread");
   for (const auto& file : scenes) {
     const SceneDesc d = api::loadSceneFile(file, root);
     for (int threads : {1, 2}) {
-      std::vector<double> ratios;
-      std::vector<double> rb, rs;
-      Measure b{}, s{};
-      for (int rep = 0; rep < reps; ++rep) {  // interleaved, alternating order; medians: the machine is noisy
-        if (rep & 1) {
-          s = runSpecula(d, threads);
-          b = runBaseline(d, threads);
-        } else {
-          b = runBaseline(d, threads);
-          s = runSpecula(d, threads);
+      std::vector<double> rate[4], ratio;
+      Measure m[4]{};
+      for (int rep = 0; rep < reps; ++rep) {
+        for (int k = 0; k < 4; ++k) {
+          const int v = (rep + k) % 4;  // 0 base single, 1 base packets, 2 spec single, 3 spec packets
+          m[v] = v < 2 ? runBaseline(d, threads, v == 1) : runSpecula(d, threads, v == 3);
+          rate[v].push_back(double(m[v].rays) / m[v].seconds / 1e6);
         }
-        rb.push_back(double(b.rays) / b.seconds / 1e6);
-        rs.push_back(double(s.rays) / s.seconds / 1e6);
-        ratios.push_back(rs.back() / rb.back());
+        ratio.push_back(std::max(rate[2].back(), rate[3].back()) / std::max(rate[0].back(), rate[1].back()));
       }
-      std::sort(ratios.begin(), ratios.end());
-      // ratio: median of the per-pair ratios (each pair ran back to back); spread: its interquartile range.
-      std::printf("%-22s %7d %11llu %11llu %10.2f %10.2f %6.0f%% %6.0f%%\n", file.stem().c_str(), threads,
-                  static_cast<unsigned long long>(b.rays), static_cast<unsigned long long>(s.rays), median(rb),
-                  median(rs), 100.0 * median(ratios),
-                  100.0 * (ratios[3 * ratios.size() / 4] - ratios[ratios.size() / 4]));
-      if (b.rays != s.rays) std::printf("  warning: the two traced different ray counts\n");
+      std::vector<double> r = ratio;
+      std::sort(r.begin(), r.end());
+      std::printf("%-22s %3d %10llu %10llu %8.2f %8.2f %8.2f %8.2f %5.0f%% %5.0f%%\n", file.stem().c_str(), threads,
+                  static_cast<unsigned long long>(m[0].rays), static_cast<unsigned long long>(m[2].rays),
+                  median(rate[0]), median(rate[1]), median(rate[2]), median(rate[3]), 100.0 * median(ratio),
+                  100.0 * (r[3 * r.size() / 4] - r[r.size() / 4]));
+      for (int v = 1; v < 4; ++v)
+        if (m[v].rays != m[0].rays) std::printf("  warning: variant %d traced %llu rays\n", v,
+                                                 static_cast<unsigned long long>(m[v].rays));
     }
   }
   return 0;

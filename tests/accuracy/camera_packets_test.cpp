@@ -1,0 +1,83 @@
+// Camera rays traced as coherent packets (rtcIntersect8) give the same image, bit for bit, as
+// camera rays traced one by one: on triangle meshes (Embree's own intersector), on analytic
+// user geometry (our callbacks, called N-wide) and with rows that do not fill a packet.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/render/renderer.h"
+#include "support/scene_builders.h"
+
+namespace specula {
+namespace {
+
+std::vector<float> render(const SceneDesc& desc, bool packets, int tileSize, int threads) {
+  const PreparedScene scene(desc);
+  RenderOptions opt;
+  opt.threads = threads;
+  opt.tileSize = tileSize;
+  opt.cameraPackets = packets;
+  Renderer r(scene, opt);
+  r.run();
+  return r.film().image().rgb;
+}
+
+// A bumpy latitude-longitude sphere of 2 * rings * segs triangles, with vertex normals.
+MeshDesc bumpySphere(Vec3 c, float radius, int rings, int segs) {
+  MeshDesc m;
+  for (int i = 0; i <= rings; ++i) {
+    const float th = kPi * float(i) / float(rings);
+    for (int j = 0; j <= segs; ++j) {
+      const float ph = 2.0f * kPi * float(j) / float(segs);
+      const Vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+      m.mesh.positions.push_back(c + n * (radius * (1.0f + 0.05f * std::sin(7.0f * ph))));
+      m.mesh.normals.push_back(n);
+    }
+  }
+  const auto at = [&](int i, int j) { return uint32_t(i * (segs + 1) + j); };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segs; ++j) {
+      m.mesh.indices.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.mesh.indices.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return m;
+}
+
+SceneDesc mixedScene() {
+  SceneDesc s = test::baseScene(45, 31);  // rows of 45 pixels: packets of 8 and a partial one
+  s.camera.position = {0, 2, 5};
+  s.camera.lookAt = {0, 0.5f, 0};
+  s.camera.up = {0, 1, 0};
+  s.render.spp = 3;
+  s.render.sampler = SamplerType::Stratified;
+  test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, test::diffuse(0.7f)));
+  Material mirror;
+  mirror.color.constant = Color(0.0f);
+  mirror.reflect = 0.9f;
+  s.objects.push_back({bumpySphere({-0.7f, 0.7f, 0}, 0.6f, 24, 48), test::addMaterial(s, mirror)});
+  test::addSphere(s, {0.8f, 0.5f, 0.2f}, 0.5f, test::addMaterial(s, test::diffuse(0.4f)));
+  s.lights.push_back(PointLightDesc{{2, 5, 3}, Color(40.0f)});
+  return s;
+}
+
+TEST(CameraPacketsTest, SameImageAsSingleRays) {
+  const SceneDesc s = mixedScene();
+  const auto single = render(s, false, 16, 1);
+  double sum = 0;
+  for (float v : single) sum += v;
+  ASSERT_GT(sum, 0.0) << "the scene must not be black, or the comparison proves nothing";
+  EXPECT_EQ(single, render(s, true, 16, 1));
+  EXPECT_EQ(single, render(s, true, 7, 2));  // tiles narrower than a packet, two threads
+}
+
+TEST(CameraPacketsTest, UntraceableCameraRaysAreMissesInPackets) {
+  SceneDesc s = mixedScene();
+  s.camera.position = {0, 2, 1e30f};  // Embree cannot trace from there: every ray is a miss
+  s.camera.lookAt = {0, 0.5f, 0};
+  s.background = Color(0.25f);
+  const auto img = render(s, true, 16, 1);
+  EXPECT_EQ(img, render(s, false, 16, 1));
+}
+
+}  // namespace
+}  // namespace specula
