@@ -18,3 +18,13 @@ set_tests_properties(scaling_bench_quick PROPERTIES LABELS bench TIMEOUT 60)
 add_executable(embree_baseline embree_baseline.cpp)
 target_link_libraries(embree_baseline PRIVATE specula_api)
 target_compile_definitions(embree_baseline PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Server overhead (issue 8, item 5): a real `specula serve` on loopback, via the tests/server
+# fixture; the quick mode is a smoke test (label bench).
+add_executable(server_overhead_bench server_overhead_bench.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp)
+target_link_libraries(server_overhead_bench PRIVATE specula_core PkgConfig::HTTPLIB)
+target_include_directories(server_overhead_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(server_overhead_bench PRIVATE SPECULA_BINARY="$<TARGET_FILE:specula>")
+add_dependencies(server_overhead_bench specula)
+add_test(NAME server_overhead_bench_quick COMMAND server_overhead_bench --quick)
+set_tests_properties(server_overhead_bench_quick PROPERTIES LABELS bench TIMEOUT 60)

@@ -237,6 +237,8 @@ int main(int argc, char** argv) {
       if (e.path().filename().string().rfind("perf_", 0) == 0) scenes.push_back(e.path());
   std::sort(scenes.begin(), scenes.end());
   int reps = 7;
+  // SPECULA_BENCH_ONLY=0..3 runs one variant alone (for profiling it with perf).
+  const int only = std::getenv("SPECULA_BENCH_ONLY") ? std::atoi(std::getenv("SPECULA_BENCH_ONLY")) : -1;
   if (const char* r = std::getenv("SPECULA_BENCH_REPS")) reps = std::max(1, std::atoi(r));
   // Four runs per repetition, in rotating order: the baseline and Specula, each with camera rays
   // one by one and as coherent packets of 8. Ratios are per repetition (runs back to back) of
@@ -251,10 +253,16 @@ int main(int argc, char** argv) {
       for (int rep = 0; rep < reps; ++rep) {
         for (int k = 0; k < 4; ++k) {
           const int v = (rep + k) % 4;  // 0 base single, 1 base packets, 2 spec single, 3 spec packets
+          if (only >= 0 && v != only) continue;
           m[v] = v < 2 ? runBaseline(d, threads, v == 1) : runSpecula(d, threads, v == 3);
           rate[v].push_back(double(m[v].rays) / m[v].seconds / 1e6);
         }
+        if (only >= 0) continue;
         ratio.push_back(std::max(rate[2].back(), rate[3].back()) / std::max(rate[0].back(), rate[1].back()));
+      }
+      if (only >= 0) {
+        std::printf("%-22s %3d variant %d: %.2f Mrays/s\n", file.stem().c_str(), threads, only, median(rate[only]));
+        continue;
       }
       std::vector<double> r = ratio;
       std::sort(r.begin(), r.end());
