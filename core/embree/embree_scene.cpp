@@ -167,10 +167,10 @@ bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax) const {
   return r.tfar < 0;  // Embree sets tfar = -inf on any hit
 }
 
-SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray, bool tangents) const {
+SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray, bool tangents, bool uvs) const {
   const GeomInfo& g = geoms_[hit.geomID];
   switch (g.kind) {
-    case GeomKind::Mesh: return triangleSurface(geometry_.meshes[g.mesh], hit.primID, hit.u, hit.v, tangents);
+    case GeomKind::Mesh: return triangleSurface(geometry_.meshes[g.mesh], hit.primID, hit.u, hit.v, tangents, uvs);
     case GeomKind::Spheres: return geometry_.spheres.shapes[hit.primID].surface(ray, hit.t);
     case GeomKind::Ellipsoids: return geometry_.ellipsoids.shapes[hit.primID].surface(ray, hit.t);
     case GeomKind::Planes: return geometry_.planes.shapes[hit.primID].surface(ray, hit.t);

@@ -43,8 +43,9 @@ class EmbreeScene {
   // Any hit in [tmin, tmax] (area lights ignored): opaque visibility.
   bool occluded(const Ray& ray, float tmin, float tmax) const;
 
-  // tangents = false lets triangle hits skip dpdu/dpdv (analytic shapes always compute them).
-  SurfaceHit surface(const HitRecord& hit, const Ray& ray, bool tangents = true) const;
+  // tangents = false lets triangle hits skip dpdu/dpdv, uvs = false their uv too (then hasUV is
+  // false); analytic shapes always compute both.
+  SurfaceHit surface(const HitRecord& hit, const Ray& ray, bool tangents = true, bool uvs = true) const;
   HitTarget target(const HitRecord& hit) const;
   const GeometrySet& geometry() const { return geometry_; }
   bool hasUserGeometry() const { return hasUserGeometry_; }

@@ -33,7 +33,7 @@ Vec3 geometricNormal(Vec3 p0, Vec3 p1, Vec3 p2) {
 
 }  // namespace
 
-SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents) {
+SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents, bool uvs) {
   SurfaceHit h;
   const auto& tri = mesh.indices[prim];
   const Vec3 p0 = mesh.positions[tri[0]], p1 = mesh.positions[tri[1]], p2 = mesh.positions[tri[2]];
@@ -56,7 +56,7 @@ SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, fl
     if (dot(h.ns, h.ng) < 0.0f) h.ns = -h.ns;
   }
 
-  if (!mesh.uvs.empty()) {
+  if (!mesh.uvs.empty() && (uvs || tangents)) {
     const Vec2 uv0 = mesh.uvs[tri[0]], uv1 = mesh.uvs[tri[1]], uv2 = mesh.uvs[tri[2]];
     h.uv = uv0 * b0 + uv1 * b1 + uv2 * b2;
     h.hasUV = true;

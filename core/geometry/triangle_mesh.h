@@ -20,7 +20,8 @@ struct TriangleMesh {
 // Surface at barycentrics (b1, b2) of triangle `prim` (Embree's u, v: p = (1-b1-b2) p0 + b1 p1 + b2 p2).
 // ng follows the winding (p1-p0) x (p2-p0); ns is the interpolated normal flipped into ng's hemisphere.
 // tangents = false skips dpdu/dpdv (only normal mapping needs them).
-SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents = true);
+SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents = true,
+                           bool uvs = true);
 
 // Applies the transform to positions and normals (normals with the inverse transpose).
 void transformMesh(TriangleMesh& mesh, const Affine& xf);

@@ -38,10 +38,21 @@ Color finiteSample(Color c) {
   return c;
 }
 
-void enableFlushToZero() {
-  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-}
+// Denormals flushed to zero on render threads, as Embree recommends. The calling thread renders
+// too: it gets its own floating-point mode back when the render ends.
+class FlushToZero {
+ public:
+  FlushToZero() : saved_(_mm_getcsr()) {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  }
+  ~FlushToZero() { _mm_setcsr(saved_); }
+  FlushToZero(const FlushToZero&) = delete;
+  FlushToZero& operator=(const FlushToZero&) = delete;
+
+ private:
+  unsigned saved_;
+};
 
 }  // namespace
 
@@ -135,17 +146,17 @@ void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuf
         Ray camRays[kLanes];
         HitRecord recs[kLanes];
         bool hits[kLanes];
+        PixelSampler samplers[kLanes];
         for (int l = 0; l < lanes; ++l) {
           const uint32_t pixel = uint32_t(y) * uint32_t(film_.width()) + uint32_t(xs[l]);
-          const PixelSampler sampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
-          const Vec2 j = rs.spp == 1 ? Vec2(0.5f, 0.5f) : sampler.pixel2D();
+          samplers[l] = PixelSampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
+          const Vec2 j = rs.spp == 1 ? Vec2(0.5f, 0.5f) : samplers[l].pixel2D();
           camRays[l] = camera.generate(float(xs[l]) + j.x, float(y) + j.y);
         }
         scene_.embree().intersectCameraPacket(camRays, lanes, recs, hits);
         for (int l = 0; l < lanes; ++l) {
-          const uint32_t pixel = uint32_t(y) * uint32_t(film_.width()) + uint32_t(xs[l]);
-          const PixelSampler sampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
-          const Color c = finiteSample(integrator.radiance(camRays[l], hits[l] ? &recs[l] : nullptr, sampler, stats));
+          const Color c =
+              finiteSample(integrator.radiance(camRays[l], hits[l] ? &recs[l] : nullptr, samplers[l], stats));
           sum[l] += c;
           if (s & 1u) odd[l] += luminance(c);
         }
@@ -209,7 +220,7 @@ RenderStats Renderer::run() {
     std::exception_ptr failure;
     std::mutex failureMutex;
     auto work = [&] {
-      enableFlushToZero();
+      const FlushToZero ftz;
       const size_t maxArea = size_t(options_.tileSize) * options_.tileSize;
       TileBuffers buffers{std::vector<Color>(maxArea), std::vector<float>(maxArea), std::vector<uint32_t>(maxArea)};
       while (!stopped_.load(std::memory_order_relaxed)) {

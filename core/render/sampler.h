@@ -14,6 +14,7 @@ class PixelSampler {
  public:
   // replicates = 2: even and odd samples are two independent stratified patterns (for an honest
   // error estimate, see error_estimate.h); 1: one pattern over all samples (lower error).
+  PixelSampler() = default;  // a placeholder, to be assigned
   PixelSampler(SamplerType type, uint64_t seed, uint32_t pixel, uint32_t sample, uint32_t spp, uint32_t replicates = 1)
       : type_(type), pixelKey_(pixelKey(seed, pixel)), sample_(sample), spp_(spp), replicates_(replicates) {}
 
@@ -25,9 +26,9 @@ class PixelSampler {
  private:
   static uint64_t pixelKey(uint64_t seed, uint32_t pixel);
   uint32_t pattern(uint64_t key, uint32_t replicate) const;
-  SamplerType type_;
-  uint64_t pixelKey_;  // hash of (seed, pixel), computed once per sample
-  uint32_t sample_, spp_, replicates_;
+  SamplerType type_ = SamplerType::Random;
+  uint64_t pixelKey_ = 0;  // hash of (seed, pixel), computed once per sample
+  uint32_t sample_ = 0, spp_ = 1, replicates_ = 1;
 };
 
 // Dimension keys: distinct for the pixel position and for each (light, path vertex).

@@ -55,11 +55,9 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
     return (front || light.twoSided) ? light.radiance : Color(0.0f);
   }
 
-  Shading sh;
-  sh.material = &scene_.materials()[scene_.objectMaterials()[target.index]];
-  const Material& m = *sh.material;
-  sh.hit = embree.surface(rec, ray, m.normalMap >= 0);
-  sh.wo = -ray.d;
+  const Material& m = scene_.materials()[scene_.objectMaterials()[target.index]];
+  const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;  // only textures read uv
+  Shading sh{embree.surface(rec, ray, m.normalMap >= 0, uvs), {}, {}, -ray.d, {}, &m};  // the hit built in place
   const bool outside = dot(sh.wo, sh.hit.ng) >= 0.0f;
   sh.ngF = outside ? sh.hit.ng : -sh.hit.ng;
   Vec3 ns = sh.hit.ns;
@@ -179,7 +177,7 @@ float Integrator::transmittance(Ray ray, float tmax, TraceStats& stats) const {
     const Material& m = scene_.materials()[scene_.objectMaterials()[what.index]];
     if (m.transmit <= 0.0f) return 0.0f;
     t *= m.transmit;
-    const SurfaceHit hit = embree.surface(rec, ray, false);
+    const SurfaceHit hit = embree.surface(rec, ray, false, false);
     ray.o = offsetRayOrigin(hit.p, hit.pError, hit.ng, ray.d);
     if (std::isfinite(tmax)) tmax = dot(target - ray.o, ray.d) / lengthSquared(ray.d);
     if (tmax <= 0.0f) return t;

@@ -6,6 +6,8 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -156,9 +158,17 @@ struct Baseline {
 };
 
 struct Measure {
-  double seconds;
+  double seconds;     // wall
   uint64_t rays;
+  double cpuSeconds;  // CPU time of the whole process over the same span: blind to the time this
+                      // process waits for a core, so steadier than wall time on a shared machine
 };
+
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 Measure runBaseline(const SceneDesc& d, int threads, bool packets) {
   const Baseline b(d);
@@ -166,6 +176,7 @@ Measure runBaseline(const SceneDesc& d, int threads, bool packets) {
   std::atomic<int> nextRow{0};
   std::atomic<uint64_t> total{0};
   std::vector<float> out(size_t(d.image.width) * d.image.height);
+  const double c0 = processCpuSeconds();
   const auto t0 = std::chrono::steady_clock::now();
   auto work = [&] {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -207,7 +218,8 @@ Measure runBaseline(const SceneDesc& d, int threads, bool packets) {
   for (int i = 1; i < threads; ++i) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
-  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), total.load()};
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {wall, total.load(), processCpuSeconds() - c0};
 }
 
 Measure runSpecula(const SceneDesc& d, int threads, bool packets) {
@@ -216,8 +228,9 @@ Measure runSpecula(const SceneDesc& d, int threads, bool packets) {
   opt.threads = threads;
   opt.cameraPackets = packets;
   Renderer r(scene, opt);
+  const double c0 = processCpuSeconds();
   const RenderStats st = r.run();
-  return {st.seconds, st.rays};
+  return {st.seconds, st.rays, processCpuSeconds() - c0};
 }
 
 double median(std::vector<double> v) {
@@ -243,12 +256,12 @@ int main(int argc, char** argv) {
   // Four runs per repetition, in rotating order: the baseline and Specula, each with camera rays
   // one by one and as coherent packets of 8. Ratios are per repetition (runs back to back) of
   // Specula's faster path to the baseline's faster path, then the median over repetitions.
-  std::printf("%-22s %3s %10s %10s %8s %8s %8s %8s %6s %6s\n", "scene", "thr", "base rays", "spec rays",
-              "base1", "base8", "spec1", "spec8", "ratio", "spread");
+  std::printf("%-22s %3s %10s %10s %8s %8s %8s %8s %6s %6s %6s\n", "scene", "thr", "base rays", "spec rays",
+              "base1", "base8", "spec1", "spec8", "ratio", "spread", "cpu");
   for (const auto& file : scenes) {
     const SceneDesc d = api::loadSceneFile(file, root);
     for (int threads : {1, 2}) {
-      std::vector<double> rate[4], ratio;
+      std::vector<double> rate[4], cpu[4], ratio, cpuRatio;
       Measure m[4]{};
       for (int rep = 0; rep < reps; ++rep) {
         for (int k = 0; k < 4; ++k) {
@@ -256,9 +269,11 @@ int main(int argc, char** argv) {
           if (only >= 0 && v != only) continue;
           m[v] = v < 2 ? runBaseline(d, threads, v == 1) : runSpecula(d, threads, v == 3);
           rate[v].push_back(double(m[v].rays) / m[v].seconds / 1e6);
+          cpu[v].push_back(double(m[v].rays) / m[v].cpuSeconds / 1e6);
         }
         if (only >= 0) continue;
         ratio.push_back(std::max(rate[2].back(), rate[3].back()) / std::max(rate[0].back(), rate[1].back()));
+        cpuRatio.push_back(std::max(cpu[2].back(), cpu[3].back()) / std::max(cpu[0].back(), cpu[1].back()));
       }
       if (only >= 0) {
         std::printf("%-22s %3d variant %d: %.2f Mrays/s\n", file.stem().c_str(), threads, only, median(rate[only]));
@@ -266,10 +281,10 @@ int main(int argc, char** argv) {
       }
       std::vector<double> r = ratio;
       std::sort(r.begin(), r.end());
-      std::printf("%-22s %3d %10llu %10llu %8.2f %8.2f %8.2f %8.2f %5.0f%% %5.0f%%\n", file.stem().c_str(), threads,
-                  static_cast<unsigned long long>(m[0].rays), static_cast<unsigned long long>(m[2].rays),
+      std::printf("%-22s %3d %10llu %10llu %8.2f %8.2f %8.2f %8.2f %5.0f%% %5.0f%% %5.0f%%\n", file.stem().c_str(),
+                  threads, static_cast<unsigned long long>(m[0].rays), static_cast<unsigned long long>(m[2].rays),
                   median(rate[0]), median(rate[1]), median(rate[2]), median(rate[3]), 100.0 * median(ratio),
-                  100.0 * (r[3 * r.size() / 4] - r[r.size() / 4]));
+                  100.0 * (r[3 * r.size() / 4] - r[r.size() / 4]), 100.0 * median(cpuRatio));
       for (int v = 1; v < 4; ++v)
         if (m[v].rays != m[0].rays) std::printf("  warning: variant %d traced %llu rays\n", v,
                                                  static_cast<unsigned long long>(m[v].rays));

@@ -6,6 +6,8 @@
 //   scaling_bench --csv DIR  also write one CSV per table into DIR
 // Every figure is the median of several runs (--reps N); the machine is shared, so the load
 // average is printed with the tables.
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -46,6 +48,12 @@ double residentBytes() {
   long pages = 0, resident = 0;
   in >> pages >> resident;
   return double(resident) * 4096.0;
+}
+
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 std::string loadAverage() {
@@ -268,7 +276,9 @@ void depthTable(const Options& o) {
 
 // 1 against 2 render threads, interleaved, on the same scene: the tile scheduler's speed-up.
 void threadsTable(const Options& o) {
-  Table t(o, "threads", {"scene", "1 thread s", "2 threads s", "speed-up"});
+  // cores used = process CPU time / wall time during the 2-thread render: 2.0 when both cores were
+  // ours throughout; less when other processes had them (the speed-up is then capped by it).
+  Table t(o, "threads", {"scene", "1 thread s", "2 threads s", "speed-up", "cores used (2 threads)"});
   struct Case { const char* name; std::function<SceneDesc()> make; };
   const std::vector<Case> cases = {
       {"64 spheres 512x384 4spp", [] { SceneDesc s = baseScene(512, 384, 4); addSpheres(s, 64); return s; }},
@@ -277,18 +287,50 @@ void threadsTable(const Options& o) {
   for (const Case& c : cases) {
     const SceneDesc s = c.make();
     const PreparedScene scene(s);
-    std::vector<double> one, two, ratio;
+    std::vector<double> one, two, ratio, cores;
     for (int rep = 0; rep < std::max(3, o.reps); ++rep) {
       for (int k = 0; k < 2; ++k) {
         const int threads = (rep + k) % 2 + 1;
         RenderOptions ro;
         ro.threads = threads;
         Renderer r(scene, ro);
-        (threads == 1 ? one : two).push_back(r.run().seconds);
+        const double c0 = processCpuSeconds();
+        const double wall = r.run().seconds;
+        (threads == 1 ? one : two).push_back(wall);
+        if (threads == 2) cores.push_back((processCpuSeconds() - c0) / wall);
       }
       ratio.push_back(one.back() / two.back());
     }
-    t.row({c.name, fmt("%.4f", median(one)), fmt("%.4f", median(two)), fmt("%.2f", median(ratio))});
+    t.row({c.name, fmt("%.4f", median(one)), fmt("%.4f", median(two)), fmt("%.2f", median(ratio)),
+           fmt("%.2f", median(cores))});
+  }
+}
+
+// Camera rays one by one against coherent packets of 8, interleaved: which path is faster per case.
+void packetsTable(const Options& o) {
+  Table t(o, "camera_packets", {"scene", "single s", "packets s", "speed-up"});
+  struct Case { const char* name; std::function<SceneDesc()> make; };
+  const std::vector<Case> cases = {
+      {"64 spheres 512x384 1spp", [] { SceneDesc s = baseScene(512, 384, 1); addSpheres(s, 64); return s; }},
+      {"10k spheres 512x384 1spp", [] { SceneDesc s = baseScene(512, 384, 1); addSpheres(s, 10000); return s; }},
+      {"100k triangles 512x384 1spp", [] { SceneDesc s = baseScene(512, 384, 1); addMeshSphere(s, 100000); return s; }},
+      {"1M triangles 512x384 1spp", [] { SceneDesc s = baseScene(512, 384, 1); addMeshSphere(s, 1000000); return s; }},
+  };
+  for (size_t ci = 0; ci < (o.quick ? 1 : cases.size()); ++ci) {
+    const PreparedScene scene(cases[ci].make());
+    std::vector<double> single, packets, ratio;
+    for (int rep = 0; rep < std::max(3, o.reps); ++rep) {
+      for (int k = 0; k < 2; ++k) {
+        const bool usePackets = (rep + k) % 2 == 1;
+        RenderOptions ro;
+        ro.threads = o.threads;
+        ro.cameraPackets = usePackets;
+        Renderer r(scene, ro);
+        (usePackets ? packets : single).push_back(r.run().seconds);
+      }
+      ratio.push_back(single.back() / packets.back());
+    }
+    t.row({cases[ci].name, fmt("%.4f", median(single)), fmt("%.4f", median(packets)), fmt("%.2f", median(ratio))});
   }
 }
 
@@ -319,6 +361,7 @@ int main(int argc, char** argv) {
   primitivesTable(o, false);
   primitivesTable(o, true);
   depthTable(o);
+  packetsTable(o);
   threadsTable(o);
   std::printf("\nload average after: %s; total %.1f s\n", loadAverage().c_str(), seconds(t0));
   return 0;
