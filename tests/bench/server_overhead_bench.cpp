@@ -67,11 +67,11 @@ Exchange post(httplib::Client& c, const std::string& body) {
 }
 
 // dataDir: where finished jobs are stored (each is written with fsync); empty: a temporary folder.
-int largeRender(bool quick, const std::filesystem::path& dataDir) {
-  const int w = 1024, h = 768, reps = quick ? 2 : 7;
+int largeRender(int reps, int spp, const std::filesystem::path& dataDir) {
+  const int w = 1024, h = 768;
   ServerProcess server(ServerOptions({"--workers", "1", "--max-pixels", "4000000"}, {}, dataDir));
   auto client = server.client(std::chrono::seconds(120));
-  const std::string body = scene(w, h, quick ? 1 : 4);
+  const std::string body = scene(w, h, spp);
   post(*client, body);  // warm-up: first-use costs (Embree device, page faults)
   std::vector<double> wall, render, overhead, share, encode;
   size_t bytes = 0;
@@ -93,7 +93,10 @@ int largeRender(bool quick, const std::filesystem::path& dataDir) {
     const auto t0 = Clock::now();
     auto res = client->Post("/v1/validate", body, "application/json");
     validate.push_back(seconds(t0));
-    if (!res || res->status != 200) return 1;
+    if (!res || res->status != 204) {
+      std::fprintf(stderr, "server_overhead_bench: POST /v1/validate answered %d\n", res ? res->status : -1);
+      return 1;
+    }
   }
   // PNG encoding of an image of the same size and similar content, in this process.
   specula::FloatImage img(w, h);
@@ -107,21 +110,19 @@ int largeRender(bool quick, const std::filesystem::path& dataDir) {
     encode.push_back(seconds(t0));
     if (png.empty()) return 1;
   }
-  std::printf("\n## 1024x768 POST /v1/render (1 worker x 2 threads, median of %d, data dir %s)\n\n", reps,
-              dataDir.empty() ? "temporary (disk)" : dataDir.c_str());
-  std::printf("| wall s | render s (server) | overhead s | overhead / render | validate s | PNG encode s | PNG bytes |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
-  std::printf("| %.4f | %.4f | %.4f | %.1f%% | %.4f | %.4f | %zu |\n", median(wall), median(render),
-              median(overhead), 100.0 * median(share), median(validate), median(encode), bytes);
+  std::printf("| %d | %s | %.4f | %.4f | %.4f | %.1f%% | %.4f | %.4f | %zu |\n", spp,
+              dataDir.empty() ? "disk" : "tmpfs", median(wall), median(render), median(overhead),
+              100.0 * median(share), median(validate), median(encode), bytes);
+  std::fflush(stdout);
   server.stop();
   return 0;
 }
 
-int smallRenders(bool quick) {
+int smallRenders(bool quick, const std::filesystem::path& dataDir) {
   const int clients = 4;
   const double duration = quick ? 1.0 : 8.0;
   const int maxPerClient = quick ? 200 : 20000;
-  ServerProcess server(ServerOptions({"--workers", "2", "--threads", "1", "--queue", "64"}));
+  ServerProcess server(ServerOptions({"--workers", "2", "--threads", "1", "--queue", "64"}, {}, dataDir));
   const std::string body = scene(64, 64, 1);
   {
     auto c = server.client();
@@ -149,9 +150,9 @@ int smallRenders(bool quick) {
   const double elapsed = seconds(t0);
   std::vector<double> all;
   for (const auto& l : latency) all.insert(all.end(), l.begin(), l.end());
-  std::printf("\n## 64x64 POST /v1/render, 1 spp (--workers 2 --threads 1, %d clients, %.0f s)\n\n", clients, duration);
-  std::printf("| requests | failed | req/s | median latency ms |\n|---:|---:|---:|---:|\n");
-  std::printf("| %d | %d | %.1f | %.2f |\n", ok.load(), failed.load(), ok.load() / elapsed, 1e3 * median(all));
+  std::printf("| %s | %d | %d | %.1f | %.2f |\n", dataDir.empty() ? "disk" : "tmpfs", ok.load(), failed.load(),
+              ok.load() / elapsed, 1e3 * median(all));
+  std::fflush(stdout);
   server.stop();
   return ok.load() > 0 && failed.load() == 0 ? 0 : 1;
 }
@@ -167,13 +168,31 @@ int main(int argc, char** argv) {
     std::fclose(load);
   }
   std::printf("# Specula server overhead (%s); load average: %s", quick ? "quick" : "full", buf);
-  if (int rc = largeRender(quick, {})) return rc;
-  if (!quick && std::filesystem::is_directory("/dev/shm")) {  // the same with job storage in memory (tmpfs)
+  const int reps = quick ? 2 : 5;
+  std::printf("\n## 1024x768 POST /v1/render (1 worker x 2 threads, median of %d)\n\n"
+              "overhead = client wall time - the render time the server reports; validate = POST /v1/validate\n"
+              "of the same body (HTTP + parse + checks); PNG encode timed in this process; data dir: where the\n"
+              "finished job is stored (fsync'd), the test's temporary folder on disk or /dev/shm\n\n", reps);
+  std::printf("| spp | data dir | wall s | render s | overhead s | overhead / render | validate s | PNG encode s | PNG bytes |\n");
+  std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int spp : quick ? std::vector<int>{1} : std::vector<int>{1, 16})
+    if (int rc = largeRender(reps, spp, {})) return rc;
+  if (!quick && std::filesystem::is_directory("/dev/shm")) {  // the same with job storage in memory
     const std::filesystem::path shm = "/dev/shm/specula-bench-" + std::to_string(::getpid());
     std::filesystem::create_directories(shm);
-    const int rc = largeRender(quick, shm);
+    const int rc = largeRender(reps, 1, shm);
     std::filesystem::remove_all(shm);
     if (rc) return rc;
   }
-  return smallRenders(quick);
+  std::printf("\n## 64x64 POST /v1/render, 1 spp (--workers 2 --threads 1, 4 concurrent clients)\n\n");
+  std::printf("| data dir | requests | failed | req/s | median latency ms |\n|---|---:|---:|---:|---:|\n");
+  if (int rc = smallRenders(quick, {})) return rc;
+  if (!quick && std::filesystem::is_directory("/dev/shm")) {
+    const std::filesystem::path shm = "/dev/shm/specula-bench-small-" + std::to_string(::getpid());
+    std::filesystem::create_directories(shm);
+    const int rc = smallRenders(quick, shm);
+    std::filesystem::remove_all(shm);
+    return rc;
+  }
+  return 0;
 }
