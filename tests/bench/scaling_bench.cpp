@@ -1,6 +1,7 @@
 // Benchmark (issue 8): how render cost grows with the work. Prints tables of time against pixel
 // count, samples per pixel, number of primitives (analytic spheres and generated triangles) and
-// mirror depth, with scene build time and memory per primitive, and the 1 -> 2 thread speed-up.
+// mirror depth, with scene build time and memory per primitive (Embree's, from its memory
+// monitor, and our geometry arrays), and the 1 -> 2 thread speed-up.
 //   scaling_bench            the full tables (a few minutes; 1e6 spheres, 1e7 triangles)
 //   scaling_bench --quick    small sizes only (the smoke test, a few seconds)
 //   scaling_bench --csv DIR  also write one CSV per table into DIR
@@ -9,6 +10,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "core/embree/embree_device.h"
 #include "core/math/rng.h"
 #include "core/render/renderer.h"
 #include "core/scene/prepared_scene.h"
@@ -42,12 +45,26 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-// Resident memory of this process in bytes (Linux /proc/self/statm).
-double residentBytes() {
-  std::ifstream in("/proc/self/statm");
-  long pages = 0, resident = 0;
-  in >> pages >> resident;
-  return double(resident) * 4096.0;
+// Bytes Embree holds (BVH, build buffers it kept), from its memory monitor on the shared device.
+std::atomic<int64_t> gEmbreeBytes{0};
+bool onEmbreeMemory(void*, ssize_t bytes, bool) {
+  gEmbreeBytes += bytes;
+  return true;
+}
+
+// Bytes of our own copy of the primitives that Embree traces (shared vertex and index buffers,
+// analytic shapes and their object ids).
+template <class Shape>
+double groupBytes(const ShapeGroup<Shape>& g) {
+  return double(g.shapes.size() * sizeof(Shape) + g.ids.size() * sizeof(int));
+}
+double geometryBytes(const GeometrySet& g) {
+  double b = groupBytes(g.spheres) + groupBytes(g.ellipsoids) + groupBytes(g.planes) + groupBytes(g.rectangles) +
+             groupBytes(g.areaLights);
+  for (const TriangleMesh& m : g.meshes)
+    b += double(m.positions.capacity() * sizeof(Vec3) + m.indices.size() * sizeof(m.indices[0]) +
+                m.normals.size() * sizeof(Vec3) + m.uvs.size() * sizeof(Vec2));
+  return b;
 }
 
 double processCpuSeconds() {
@@ -165,7 +182,7 @@ void addMeshSphere(SceneDesc& s, long n) {
 }
 
 struct Run {
-  double buildS = 0, renderS = 0, bytes = 0;
+  double buildS = 0, renderS = 0, embreeBytes = 0, geometryBytes = 0;
   uint64_t rays = 0;
 };
 
@@ -174,11 +191,14 @@ Run measure(const SceneDesc& desc, const Options& o, int threads = 0) {
   std::vector<double> build, render;
   Run out;
   for (int rep = 0; rep < o.reps; ++rep) {
-    const double before = residentBytes();
+    const int64_t before = gEmbreeBytes.load();
     const auto t0 = Clock::now();
     const PreparedScene scene(desc);
     build.push_back(seconds(t0));
-    if (rep == 0) out.bytes = residentBytes() - before;
+    if (rep == 0) {
+      out.embreeBytes = double(gEmbreeBytes.load() - before);
+      out.geometryBytes = geometryBytes(scene.embree().geometry());
+    }
     RenderOptions ro;
     ro.threads = threads > 0 ? threads : o.threads;
     Renderer r(scene, ro);
@@ -227,7 +247,8 @@ void sppTable(const Options& o) {
 
 void primitivesTable(const Options& o, bool triangles) {
   Table t(o, triangles ? "triangles" : "spheres",
-          {triangles ? "triangles" : "spheres", "build s", "bytes / prim", "render s", "ns / ray", "rays"});
+          {triangles ? "triangles" : "spheres", "build s", "Embree B / prim", "geometry B / prim", "render s",
+           "ns / ray", "rays"});
   std::vector<long> counts;
   if (triangles) counts = o.quick ? std::vector<long>{1000, 10000} : std::vector<long>{1000, 10000, 100000, 1000000, 10000000};
   else counts = o.quick ? std::vector<long>{1, 100, 10000} : std::vector<long>{1, 10, 100, 1000, 10000, 100000, 1000000};
@@ -243,7 +264,8 @@ void primitivesTable(const Options& o, bool triangles) {
     Options big = o;
     if (n >= 1000000) big.reps = 1;  // one build of the largest scenes is long enough to time
     const Run r = measure(s, big);
-    t.row({std::to_string(prims), fmt("%.4f", r.buildS), fmt("%.0f", r.bytes / double(prims)), fmt("%.4f", r.renderS),
+    t.row({std::to_string(prims), fmt("%.4f", r.buildS), fmt("%.0f", r.embreeBytes / double(prims)),
+           fmt("%.0f", r.geometryBytes / double(prims)), fmt("%.4f", r.renderS),
            fmt("%.1f", 1e9 * r.renderS / double(r.rays)), std::to_string(r.rays)});
   }
 }
@@ -353,6 +375,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  rtcSetDeviceMemoryMonitorFunction(EmbreeDevice::shared().get(), onEmbreeMemory, nullptr);
   const auto t0 = Clock::now();
   std::printf("# Specula scaling (%s, %d render thread(s) unless stated, median of %d)\nload average before: %s\n",
               o.quick ? "quick" : "full", o.threads, o.reps, loadAverage().c_str());
