@@ -40,9 +40,10 @@ struct Baseline {
   const SceneDesc& desc;
 
   // The same BVH settings as core/embree/embree_scene.cpp (high quality, robust).
-  explicit Baseline(const SceneDesc& d) : desc(d) {
+  // robust = false only for the table that shows what the robust mode costs.
+  explicit Baseline(const SceneDesc& d, bool robust = true) : desc(d) {
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    if (robust) rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     for (const ObjectDesc& obj : d.objects) {
       const TriangleMesh& m = std::get<MeshDesc>(obj.shape).mesh;
       RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -170,8 +171,8 @@ double processCpuSeconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-Measure runBaseline(const SceneDesc& d, int threads, bool packets) {
-  const Baseline b(d);
+Measure runBaseline(const SceneDesc& d, int threads, bool packets, bool robust = true) {
+  const Baseline b(d, robust);
   const Camera cam(d.camera, d.image.width, d.image.height);
   std::atomic<int> nextRow{0};
   std::atomic<uint64_t> total{0};
@@ -288,6 +289,24 @@ int main(int argc, char** argv) {
       for (int v = 1; v < 4; ++v)
         if (m[v].rays != m[0].rays) std::printf("  warning: variant %d traced %llu rays\n", v,
                                                  static_cast<unsigned long long>(m[v].rays));
+    }
+  }
+  // What Specula's choice of RTC_SCENE_FLAG_ROBUST (watertight, tests/robustness) costs the
+  // baseline itself: the same rays (Embree may then find other hits, so counts can differ a little).
+  if (only < 0) {
+    std::printf("\n%-22s %12s %12s %8s\n", "scene (1 thread, packets)", "robust Mr/s", "fast Mr/s", "fast/rob");
+    for (const auto& file : scenes) {
+      const SceneDesc d = api::loadSceneFile(file, root);
+      std::vector<double> rob, fast, ratio;
+      for (int rep = 0; rep < reps; ++rep) {
+        for (int k = 0; k < 2; ++k) {
+          const bool robust = (rep + k) % 2 == 0;
+          const Measure m = runBaseline(d, 1, true, robust);
+          (robust ? rob : fast).push_back(double(m.rays) / m.cpuSeconds / 1e6);
+        }
+        ratio.push_back(fast.back() / rob.back());
+      }
+      std::printf("%-22s %12.2f %12.2f %8.2f\n", file.stem().c_str(), median(rob), median(fast), median(ratio));
     }
   }
   return 0;

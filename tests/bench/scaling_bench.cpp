@@ -217,15 +217,15 @@ Run measure(const SceneDesc& desc, const Options& o, int threads = 0) {
 }
 
 void pixelsTable(const Options& o) {
-  Table t(o, "pixels", {"image", "pixels", "render s", "ns / pixel", "Mrays/s"});
+  Table t(o, "pixels", {"image", "pixels", "render s", "ns / pixel sample", "Mrays/s"});
   std::vector<std::pair<int, int>> sizes = {{128, 96}, {256, 192}, {512, 384}, {1024, 768}};
   if (o.quick) sizes.resize(2);
   else sizes.push_back({2048, 1536});
   for (auto [w, h] : sizes) {
-    SceneDesc s = baseScene(w, h, 1);
+    SceneDesc s = baseScene(w, h, o.quick ? 1 : 4);
     addSpheres(s, 64);
     const Run r = measure(s, o);
-    const double px = double(w) * h;
+    const double px = double(w) * h * s.render.spp;
     t.row({std::to_string(w) + "x" + std::to_string(h), fmt("%.0f", px), fmt("%.4f", r.renderS),
            fmt("%.1f", 1e9 * r.renderS / px), fmt("%.2f", double(r.rays) / r.renderS / 1e6)});
   }
@@ -236,10 +236,11 @@ void sppTable(const Options& o) {
   std::vector<int> spps = {1, 2, 4, 8, 16, 32, 64};
   if (o.quick) spps = {1, 4};
   for (int spp : spps) {
-    SceneDesc s = baseScene(256, 192, spp);
+    const int w = o.quick ? 256 : 512, h = o.quick ? 192 : 384;
+    SceneDesc s = baseScene(w, h, spp);
     addSpheres(s, 64);
     const Run r = measure(s, o);
-    const double samples = 256.0 * 192.0 * spp;
+    const double samples = double(w) * h * spp;
     t.row({std::to_string(spp), fmt("%.4f", r.renderS), fmt("%.1f", 1e9 * r.renderS / samples),
            fmt("%.2f", double(r.rays) / r.renderS / 1e6)});
   }
@@ -253,7 +254,7 @@ void primitivesTable(const Options& o, bool triangles) {
   if (triangles) counts = o.quick ? std::vector<long>{1000, 10000} : std::vector<long>{1000, 10000, 100000, 1000000, 10000000};
   else counts = o.quick ? std::vector<long>{1, 100, 10000} : std::vector<long>{1, 10, 100, 1000, 10000, 100000, 1000000};
   for (long n : counts) {
-    SceneDesc s = baseScene(320, 240, 1);
+    SceneDesc s = o.quick ? baseScene(320, 240, 1) : baseScene(640, 480, 4);
     long prims = n;
     if (triangles) {
       addMeshSphere(s, n);
@@ -277,7 +278,7 @@ void depthTable(const Options& o) {
   std::vector<int> depths = {0, 1, 2, 4, 8, 16};
   if (o.quick) depths = {0, 2};
   for (int depth : depths) {
-    SceneDesc s = baseScene(256, 192, 1);
+    SceneDesc s = o.quick ? baseScene(256, 192, 1) : baseScene(512, 384, 4);
     s.render.maxDepth = depth;
     s.render.minWeight = 0.0f;
     Material mirror;
