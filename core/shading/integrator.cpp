@@ -29,13 +29,25 @@ Color Integrator::radiance(const Ray& ray, const PixelSampler& sampler, TraceSta
   return trace(ray, RayKind::Camera, 0, 1.0f, 1, sampler, stats);
 }
 
+Color Integrator::radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler,
+                           TraceStats& stats) const {
+  ++stats.rays;
+  return shade(ray, hit, 0, 1.0f, 1, sampler, stats);
+}
+
 Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
                         const PixelSampler& sampler, TraceStats& stats) const {
-  const EmbreeScene& embree = scene_.embree();
   HitRecord rec;
   ++stats.rays;
-  if (!embree.intersect(ray, 0.0f, kInf, kind, rec)) return scene_.background();
+  const bool hit = scene_.embree().intersect(ray, 0.0f, kInf, kind, rec);
+  return shade(ray, hit ? &rec : nullptr, depth, weight, pathId, sampler, stats);
+}
 
+Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
+                        const PixelSampler& sampler, TraceStats& stats) const {
+  if (!hit) return scene_.background();
+  const EmbreeScene& embree = scene_.embree();
+  const HitRecord& rec = *hit;
   const HitTarget target = embree.target(rec);
   if (target.kind == HitTarget::Kind::AreaLight) {
     const AreaLight& light = scene_.areaLights()[target.index];
@@ -43,11 +55,9 @@ Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, u
     return (front || light.twoSided) ? light.radiance : Color(0.0f);
   }
 
-  Shading sh;
-  sh.material = &scene_.materials()[scene_.objectMaterials()[target.index]];
-  const Material& m = *sh.material;
-  sh.hit = embree.surface(rec, ray, m.normalMap >= 0);
-  sh.wo = -ray.d;
+  const Material& m = scene_.materials()[scene_.objectMaterials()[target.index]];
+  const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;  // only textures read uv
+  Shading sh{embree.surface(rec, ray, m.normalMap >= 0, uvs), {}, {}, -ray.d, {}, &m};  // the hit built in place
   const bool outside = dot(sh.wo, sh.hit.ng) >= 0.0f;
   sh.ngF = outside ? sh.hit.ng : -sh.hit.ng;
   Vec3 ns = sh.hit.ns;
@@ -167,7 +177,7 @@ float Integrator::transmittance(Ray ray, float tmax, TraceStats& stats) const {
     const Material& m = scene_.materials()[scene_.objectMaterials()[what.index]];
     if (m.transmit <= 0.0f) return 0.0f;
     t *= m.transmit;
-    const SurfaceHit hit = embree.surface(rec, ray, false);
+    const SurfaceHit hit = embree.surface(rec, ray, false, false);
     ray.o = offsetRayOrigin(hit.p, hit.pError, hit.ng, ray.d);
     if (std::isfinite(tmax)) tmax = dot(target - ray.o, ray.d) / lengthSquared(ray.d);
     if (tmax <= 0.0f) return t;
