@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "core/render/sobol.h"
@@ -69,6 +70,24 @@ TEST(SamplerTest, SobolFirstDimensionsAreTheKnownSequence) {
     EXPECT_DOUBLE_EQ(sobolDim0(i) / 4294967296.0, d0[i]);
     EXPECT_DOUBLE_EQ(sobolDim1(i) / 4294967296.0, d1[i]);
   }
+}
+
+TEST(SamplerTest, SobolSecondDimensionIsItsGeneratorMatrixOnEveryBit) {
+  // The definition bit by bit: column b of the matrix is v_b, v_0 = 2^31, v_(b+1) = v_b ^ (v_b >> 1),
+  // and dimension 1 of index i is the XOR of the columns of i's set bits.
+  auto reference = [](uint32_t i) {
+    uint32_t r = 0, v = 1u << 31;
+    for (int b = 0; b < 32; ++b, v ^= v >> 1)
+      if (i & (1u << b)) r ^= v;
+    return r;
+  };
+  for (int b = 0; b < 32; ++b) EXPECT_EQ(sobolDim1(1u << b), reference(1u << b)) << "bit " << b;
+  std::mt19937 rng(9);
+  for (int n = 0; n < 100000; ++n) {
+    const uint32_t i = uint32_t(rng());
+    ASSERT_EQ(sobolDim1(i), reference(i)) << i;
+  }
+  EXPECT_EQ(sobolDim1(0xffffffffu), reference(0xffffffffu));
 }
 
 TEST(SamplerTest, DeterministicAndDistinctAcrossPixels) {
