@@ -11,14 +11,23 @@
 namespace specula::test {
 namespace {
 
+// The server under test is built like this test. Sanitizers keep shadow memory and (ASan) a
+// 256 MiB quarantine of freed blocks, and run the server several times slower: there the bound
+// is on growth-free operation at their footprint, and the run is shorter.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 TEST(ServerLoad, ManyConnectionsLoseNoJobAndHonourTheQueueBound) {
   LoadSettings s;
-  s.seconds = 20;
-  s.rssLimitMb = 256;
+  s.seconds = kSanitized ? 12 : 20;
+  s.rssLimitMb = kSanitized ? 2048 : 256;
   const LoadReport r = runLoad(s);
   std::cout << "load: " << r.summary() << "\n";
   for (const std::string& v : r.violations) ADD_FAILURE() << v;
-  EXPECT_GT(r.succeeded, 100);  // the run did real work
+  EXPECT_GT(r.succeeded, kSanitized ? 10 : 100);  // the run did real work
   EXPECT_GT(r.rejected429, 0);  // and pushed the queue to its bound
   EXPECT_GT(r.cancelRequests, 0);
   EXPECT_EQ(r.failed, 0);
