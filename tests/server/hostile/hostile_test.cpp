@@ -9,6 +9,15 @@
 namespace specula::test::hostile {
 namespace {
 
+// The server under test is built like this test. Under ASan/TSan (scripts/sanitize.sh) it runs
+// several to tens of times slower (ASan's slow unwinder on every allocation: a 300k-vertex scene
+// takes 70 s); there the time budgets are scaled, and only the normal build checks them as given.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kTimeScale = 15;
+#else
+constexpr int kTimeScale = 1;
+#endif
+
 using nlohmann::json;
 using std::chrono::milliseconds;
 
@@ -128,7 +137,7 @@ TEST_P(HostileCorpus, GetsItsProblemDocument) {
   if (sent.find(env.context().assetsDir) == std::string::npos) {
     EXPECT_EQ(r.body.find(env.context().assetsDir), std::string::npos) << what << ": " << shown(r.body);
   }
-  EXPECT_LT(r.elapsed, milliseconds(hc.withinMs)) << what;
+  EXPECT_LT(r.elapsed, milliseconds(hc.withinMs) * kTimeScale) << what;
 }
 
 std::string caseName(const ::testing::TestParamInfo<HostileCase>& info) { return info.param.name; }
