@@ -1,5 +1,7 @@
 #include "core/embree/embree_device.h"
 
+#include "core/embree/tsan_annotations.h"
+
 namespace specula {
 namespace {
 
@@ -28,6 +30,7 @@ EmbreeDevice::EmbreeDevice(const std::string& config, size_t memoryCapBytes) : c
   if (!device_) throw EmbreeError(std::string("Embree: cannot create device: ") + errorName(rtcGetDeviceError(nullptr)));
   rtcSetDeviceErrorFunction(device_, onEmbreeError, nullptr);
   if (cap_ > 0) rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeDevice::monitor, this);
+  detail::tsanRelease(this);  // to the monitor, on TBB workers (tsan_annotations.h)
 }
 
 // Called from any of Embree's threads, before (post = false) or after (post = true) an allocation
@@ -35,23 +38,33 @@ EmbreeDevice::EmbreeDevice(const std::string& config, size_t memoryCapBytes) : c
 // counted; one that has happened is, as Embree frees it later (rtcSetDeviceMemoryMonitorFunction(3)).
 bool EmbreeDevice::monitor(void* self, ssize_t bytes, bool post) {
   auto* d = static_cast<EmbreeDevice*>(self);
+  // The monitor runs on TBB workers, handed work inside TBB where TSan cannot see it: acquire what
+  // the constructor released, release to the destructor (no-ops unless built with TSan).
+  detail::tsanAcquire(d);
+  const bool ok = d->admit(bytes, post);
+  detail::tsanRelease(d);
+  return ok;
+}
+
+bool EmbreeDevice::admit(ssize_t bytes, bool post) {
   if (bytes <= 0) {
-    d->inUse_ += bytes;
+    inUse_ += bytes;
     return true;
   }
-  const int64_t after = d->inUse_.fetch_add(bytes) + bytes;
-  const bool fits = after <= int64_t(d->cap_);
+  const int64_t after = inUse_.fetch_add(bytes) + bytes;
+  const bool fits = after <= int64_t(cap_);
   if (!fits) {
-    d->exceeded_ = true;
-    if (!post) d->inUse_ -= bytes;
+    exceeded_ = true;
+    if (!post) inUse_ -= bytes;
     return false;
   }
-  for (int64_t peak = d->peak_.load(); after > peak && !d->peak_.compare_exchange_weak(peak, after);) {
+  for (int64_t peak = peak_.load(); after > peak && !peak_.compare_exchange_weak(peak, after);) {
   }
   return true;
 }
 
 EmbreeDevice::~EmbreeDevice() {
+  detail::tsanAcquire(this);  // every monitor call has returned (tsan_annotations.h)
   if (device_) rtcReleaseDevice(device_);
 }
 

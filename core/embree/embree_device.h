@@ -44,6 +44,7 @@ class EmbreeDevice {
 
  private:
   static bool monitor(void* self, ssize_t bytes, bool post);
+  bool admit(ssize_t bytes, bool post);  // the monitor's accounting
 
   RTCDevice device_ = nullptr;
   const size_t cap_;
