@@ -82,12 +82,27 @@ bool Renderer::shouldStop(bool firstPass) const {
   return !firstPass && limit && elapsed() >= *limit;
 }
 
+void Renderer::PixelSums::add(Color c, uint32_t sample) {
+  c = finiteSample(c);
+  sum += c;
+  if (sample & 1u) odd += luminance(c);
+}
+
+PixelSampler Renderer::pixelSampler(uint32_t pixel, uint32_t sample) const {
+  const RenderSettings& rs = scene_.settings();
+  const uint32_t replicates = honestEstimate() && rs.sampler != SamplerType::Random ? 2 : 1;
+  return PixelSampler(rs.sampler, rs.seed, pixel, sample, uint32_t(rs.spp), replicates);
+}
+
+Ray Renderer::cameraRay(int x, int y, const PixelSampler& sampler) const {
+  // One sample per pixel is the pixel centre (no anti-aliasing, as the seed's figure 3a).
+  const Vec2 j = scene_.settings().spp == 1 ? Vec2(0.5f, 0.5f) : sampler.pixel2D();
+  return scene_.camera().generate(float(x) + j.x, float(y) + j.y);
+}
+
 void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& buf, uint64_t& rays) const {
   const Integrator integrator(scene_);
-  const RenderSettings& rs = scene_.settings();
-  const Camera& camera = scene_.camera();
   TraceStats stats;
-  const uint32_t replicates = honestEstimate() && rs.sampler != SamplerType::Random ? 2 : 1;
   const int w = tile.x1 - tile.x0;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x = tile.x0; x < tile.x1; ++x) {
@@ -97,19 +112,13 @@ void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& b
         buf.samples[i] = 0;
         continue;
       }
-      Color sum(0.0f);
-      float odd = 0.0f;
+      PixelSums px;
       for (uint32_t s = pass.first; s < pass.first + pass.count; ++s) {
-        const PixelSampler sampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
-        // One sample per pixel is the pixel centre (no anti-aliasing, as the seed's figure 3a).
-        const Vec2 j = rs.spp == 1 ? Vec2(0.5f, 0.5f) : sampler.pixel2D();
-        const Color c =
-            finiteSample(integrator.radiance(camera.generate(float(x) + j.x, float(y) + j.y), sampler, stats));
-        sum += c;
-        if (s & 1u) odd += luminance(c);
+        const PixelSampler sampler = pixelSampler(pixel, s);
+        px.add(integrator.radiance(cameraRay(x, y, sampler), sampler, stats), s);
       }
-      buf.sums[i] = sum;
-      buf.lumOdd[i] = odd;
+      buf.sums[i] = px.sum;
+      buf.lumOdd[i] = px.odd;
       buf.samples[i] = pass.count;
     }
   }
@@ -119,27 +128,17 @@ void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& b
 void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buf, uint64_t& rays) const {
   constexpr int kLanes = EmbreeScene::kPacketSize;
   const Integrator integrator(scene_);
-  const RenderSettings& rs = scene_.settings();
-  const Camera& camera = scene_.camera();
   TraceStats stats;
-  const uint32_t replicates = honestEstimate() && rs.sampler != SamplerType::Random ? 2 : 1;
   const int w = tile.x1 - tile.x0;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += kLanes) {
       // The active pixels of this row segment; one packet per sample index, so each pixel still
       // adds its samples in order (the sums match renderTile's bit for bit).
       int xs[kLanes], lanes = 0;
-      Color sum[kLanes];
-      float odd[kLanes];
+      PixelSums px[kLanes];
       for (int x = x0; x < std::min(x0 + kLanes, tile.x1); ++x) {
-        const size_t i = size_t(y - tile.y0) * w + (x - tile.x0);
-        if (!active_[size_t(y) * film_.width() + x]) {
-          buf.samples[i] = 0;
-          continue;
-        }
-        sum[lanes] = Color(0.0f);
-        odd[lanes] = 0.0f;
-        xs[lanes++] = x;
+        if (active_[size_t(y) * film_.width() + x]) xs[lanes++] = x;
+        else buf.samples[size_t(y - tile.y0) * w + (x - tile.x0)] = 0;
       }
       if (lanes == 0) continue;
       for (uint32_t s = pass.first; s < pass.first + pass.count; ++s) {
@@ -148,23 +147,17 @@ void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuf
         bool hits[kLanes];
         PixelSampler samplers[kLanes];
         for (int l = 0; l < lanes; ++l) {
-          const uint32_t pixel = uint32_t(y) * uint32_t(film_.width()) + uint32_t(xs[l]);
-          samplers[l] = PixelSampler(rs.sampler, rs.seed, pixel, s, uint32_t(rs.spp), replicates);
-          const Vec2 j = rs.spp == 1 ? Vec2(0.5f, 0.5f) : samplers[l].pixel2D();
-          camRays[l] = camera.generate(float(xs[l]) + j.x, float(y) + j.y);
+          samplers[l] = pixelSampler(uint32_t(y) * uint32_t(film_.width()) + uint32_t(xs[l]), s);
+          camRays[l] = cameraRay(xs[l], y, samplers[l]);
         }
         scene_.embree().intersectCameraPacket(camRays, lanes, recs, hits);
-        for (int l = 0; l < lanes; ++l) {
-          const Color c =
-              finiteSample(integrator.radiance(camRays[l], hits[l] ? &recs[l] : nullptr, samplers[l], stats));
-          sum[l] += c;
-          if (s & 1u) odd[l] += luminance(c);
-        }
+        for (int l = 0; l < lanes; ++l)
+          px[l].add(integrator.radiance(camRays[l], hits[l] ? &recs[l] : nullptr, samplers[l], stats), s);
       }
       for (int l = 0; l < lanes; ++l) {
         const size_t i = size_t(y - tile.y0) * w + (xs[l] - tile.x0);
-        buf.sums[i] = sum[l];
-        buf.lumOdd[i] = odd[l];
+        buf.sums[i] = px[l].sum;
+        buf.lumOdd[i] = px[l].odd;
         buf.samples[i] = pass.count;
       }
     }

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "core/render/film.h"
+#include "core/render/sampler.h"
 #include "core/scene/prepared_scene.h"
 
 namespace specula {
@@ -58,6 +59,15 @@ class Renderer {
     std::vector<float> lumOdd;
     std::vector<uint32_t> samples;
   };
+  // One pixel's samples of a pass: their sum and the luminance of the odd ones (film.h).
+  struct PixelSums {
+    Color sum{0.0f};
+    float odd = 0.0f;
+    void add(Color c, uint32_t sample);
+  };
+  // What both tile paths share per sample: the sampler of (pixel, sample) and its camera ray.
+  PixelSampler pixelSampler(uint32_t pixel, uint32_t sample) const;
+  Ray cameraRay(int x, int y, const PixelSampler& sampler) const;
   void renderTile(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
   void renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
   bool tileActive(const TileRect& tile) const;
