@@ -73,12 +73,12 @@ void JobStore::writeAtomic(const fs::path& path, const void* data, size_t size) 
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throwErrno("cannot create", tmp);
   // A failed write (disk full, EFBIG over RLIMIT_FSIZE, EIO) leaves no partial file behind.
-  auto fail = [&](const char* what) {
+  auto fail = [&](const char* what, bool fdOpen, const fs::path& named) {
     const int err = errno;
-    ::close(fd);
+    if (fdOpen) ::close(fd);
     ::unlink(tmp.c_str());
     errno = err;
-    throwErrno(what, tmp);
+    throwErrno(what, named);
   };
   const char* p = static_cast<const char*>(data);
   size_t left = size;
@@ -86,23 +86,13 @@ void JobStore::writeAtomic(const fs::path& path, const void* data, size_t size) 
     const ssize_t n = ::write(fd, p, left);
     if (n < 0 && errno == EINTR) continue;
     if (n == 0) errno = ENOSPC;
-    if (n <= 0) fail("cannot write");
+    if (n <= 0) fail("cannot write", true, tmp);
     p += n;
     left -= size_t(n);
   }
-  if (::fsync(fd) != 0) fail("cannot flush");
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    errno = err;
-    throwErrno("cannot flush", tmp);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    errno = err;
-    throwErrno("cannot rename into", path);
-  }
+  if (::fsync(fd) != 0) fail("cannot flush", true, tmp);
+  if (::close(fd) != 0) fail("cannot flush", false, tmp);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename into", false, path);
   // The rename itself must survive a crash too.
   if (const int dfd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
     ::fsync(dfd);
