@@ -58,8 +58,6 @@ bool EmbreeDevice::admit(ssize_t bytes, bool post) {
     if (!post) inUse_ -= bytes;
     return false;
   }
-  for (int64_t peak = peak_.load(); after > peak && !peak_.compare_exchange_weak(peak, after);) {
-  }
   return true;
 }
 

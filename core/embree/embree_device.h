@@ -34,9 +34,6 @@ class EmbreeDevice {
   EmbreeDevice& operator=(const EmbreeDevice&) = delete;
   RTCDevice get() const { return device_; }
 
-  size_t memoryCap() const { return cap_; }
-  int64_t memoryInUse() const { return inUse_.load(); }
-  int64_t memoryPeak() const { return peak_.load(); }
   bool capExceeded() const { return exceeded_.load(); }  // the monitor has refused an allocation
 
   // One device per process is enough: Embree shares its thread pool and memory monitor.
@@ -48,7 +45,7 @@ class EmbreeDevice {
 
   RTCDevice device_ = nullptr;
   const size_t cap_;
-  std::atomic<int64_t> inUse_{0}, peak_{0};
+  std::atomic<int64_t> inUse_{0};
   std::atomic<bool> exceeded_{false};
 };
 
