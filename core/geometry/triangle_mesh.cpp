@@ -10,15 +10,12 @@ namespace specula {
 
 namespace {
 
-// Unit normal of the winding (p1-p0) x (p2-p0), never NaN: retries with normalised edges (for
-// under/overflow of the cross product), then any usable edge pair, then +z.
-Vec3 geometricNormal(Vec3 p0, Vec3 p1, Vec3 p2) {
-  const Vec3 e1 = p1 - p0, e2 = p2 - p0;
-  const Vec3 n = cross(e1, e2);
-  const float l2 = dot(n, n);
-  if (l2 > 0.0f && std::isfinite(l2)) return n / std::sqrt(l2);
+// The rare case of geometricNormal, out of line so the common path keeps the corners in
+// registers: the cross product under- or overflowed, or the triangle is degenerate. Retries with
+// normalised edges, then any usable edge pair, then +z.
+[[gnu::noinline, gnu::cold]] Vec3 rescaledNormal(Vec3 p0, Vec3 p1, Vec3 p2) {
   // Rescale: divide each edge by its largest component before crossing.
-  const Vec3 edges[3] = {e1, p2 - p1, p0 - p2};
+  const Vec3 edges[3] = {p1 - p0, p2 - p1, p0 - p2};
   for (int i = 0; i < 3; ++i) {
     const Vec3 a = edges[i], b = edges[(i + 1) % 3];
     const float ma = maxComponent(abs(a)), mb = maxComponent(abs(b));
@@ -31,12 +28,26 @@ Vec3 geometricNormal(Vec3 p0, Vec3 p1, Vec3 p2) {
   return Vec3(0.0f, 0.0f, 1.0f);
 }
 
+// Unit normal of the winding (p1-p0) x (p2-p0), never NaN.
+inline Vec3 geometricNormal(Vec3 p0, Vec3 p1, Vec3 p2) {
+  const Vec3 n = cross(p1 - p0, p2 - p0);
+  const float l2 = dot(n, n);
+  if (l2 > 0.0f && std::isfinite(l2)) [[likely]] return n / std::sqrt(l2);
+  return rescaledNormal(p0, p1, p2);
+}
+
 }  // namespace
 
 SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents, bool uvs) {
   SurfaceHit h;
   const auto& tri = mesh.indices[prim];
-  const Vec3 p0 = mesh.positions[tri[0]], p1 = mesh.positions[tri[1]], p2 = mesh.positions[tri[2]];
+  // Loaded component by component: a struct copy went through integer registers and the stack
+  // and stalled on store forwarding (GCC 12).
+  const auto corner = [&](int k) {
+    const Vec3& v = mesh.positions[tri[k]];
+    return Vec3(v.x, v.y, v.z);
+  };
+  const Vec3 p0 = corner(0), p1 = corner(1), p2 = corner(2);
   const float b0 = 1.0f - b1 - b2;
 
   // The hit is rebuilt from the barycentrics (never from o + t d) with pbrt's bound

@@ -62,6 +62,13 @@ inline Vec3 safeNormalize(Vec3 v, Vec3 fallback) {
 }
 inline Vec3 normalize(Vec3 v) { return v / length(v); }
 
+// -v when `negate`, else v, bit for bit like the conditional (sign flips are exact), but computed
+// in registers: GCC 12 copies a conditionally chosen Vec3 through memory and stalls on it.
+inline Vec3 negateIf(Vec3 v, bool negate) {
+  const float s = negate ? -1.0f : 1.0f;
+  return {v.x * s, v.y * s, v.z * s};
+}
+
 inline Vec3 reflect(Vec3 wi, Vec3 n) { return 2.0f * dot(wi, n) * n - wi; }  // wi points away
 
 inline float safeSqrt(float x) { return std::sqrt(std::max(0.0f, x)); }

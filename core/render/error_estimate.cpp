@@ -13,17 +13,18 @@ constexpr int kRadius = 2;
 
 }  // namespace
 
-ImageErrorEstimate estimateImageError(const FilmMoments& m) {
+ImageErrorEstimate estimateImageError(const Film& film) {
   ImageErrorEstimate e;
   double sumMean = 0, sumErr2 = 0;
   size_t n = 0;
-  for (size_t i = 0; i < m.mean.size(); ++i) {
-    if (m.count[i] < 2) return e;
-    sumMean += m.mean[i];
-    sumErr2 += 0.25 * double(m.halfDiff[i]) * double(m.halfDiff[i]);
+  bool complete = true;  // every pixel has 2 samples or more
+  film.forEachMoment([&](int, int, const PixelMoment& pm) {
+    complete = complete && pm.count >= 2;
+    sumMean += pm.mean;
+    sumErr2 += 0.25 * double(pm.halfDiff) * double(pm.halfDiff);
     ++n;
-  }
-  if (n == 0) return e;
+  });
+  if (!complete || n == 0) return e;
   e.meanLuminance = sumMean / double(n);
   e.relativeRmse = e.meanLuminance > 0 ? std::sqrt(sumErr2 / double(n)) / e.meanLuminance : 0.0;
   return e;

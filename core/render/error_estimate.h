@@ -16,7 +16,7 @@ struct ImageErrorEstimate {
   double meanLuminance = 0;
 };
 
-ImageErrorEstimate estimateImageError(const FilmMoments& m);
+ImageErrorEstimate estimateImageError(const Film& film);
 
 // Adaptive sampling decision: marks pixels whose estimated relative standard error is below
 // `target` as converged (active[i] = 0). The per-pixel error is the 5x5 average of (A - B)^2 / 4

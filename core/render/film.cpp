@@ -1,63 +1,80 @@
 #include "core/render/film.h"
 
+#include <stdexcept>
+
 namespace specula {
 
-Film::Film(int width, int height)
+Film::Film(int width, int height, int tileSize)
     : width_(width),
       height_(height),
-      sum_(size_t(width) * height),
-      lumOdd_(size_t(width) * height, 0.0f),
-      count_(size_t(width) * height, 0) {}
+      tile_(std::max(1, tileSize)),
+      tilesX_((width + tile_ - 1) / tile_),
+      tileArea_(size_t(tile_) * size_t(tile_)),
+      pixels_(size_t(tilesX_) * size_t((height + tile_ - 1) / tile_) * tileArea_) {
+  // Pixel is 20 bytes: a block of tileArea_ pixels starts on a cache line when tileArea_ * 20 is
+  // a multiple of 64 (tile sizes divisible by 4); other sizes still work, merely share lines.
+}
 
 void Film::addTile(const TileRect& tile, const Color* sums, const float* lumOdd, const uint32_t* samples) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  if (tile.x0 % tile_ != 0 || tile.y0 % tile_ != 0 || tile.x1 - tile.x0 > tile_ || tile.y1 - tile.y0 > tile_)
+    throw std::invalid_argument("Film::addTile: the tile is not one of the film's grid");
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  Pixel* block = &pixels_[blockIndex(tile.x0, tile.y0)];
   const int w = tile.x1 - tile.x0;
-  for (int y = tile.y0; y < tile.y1; ++y) {
-    for (int x = tile.x0; x < tile.x1; ++x) {
-      const size_t j = size_t(y - tile.y0) * w + (x - tile.x0);
+  for (int y = 0; y < tile.y1 - tile.y0; ++y) {
+    Pixel* row = block + size_t(y) * tile_;
+    for (int x = 0; x < w; ++x) {
+      const size_t j = size_t(y) * w + x;
       if (samples[j] == 0) continue;
-      const size_t i = size_t(y) * width_ + x;
-      sum_[i] += sums[j];
-      lumOdd_[i] += lumOdd[j];
-      count_[i] += samples[j];
+      row[x].sum += sums[j];
+      row[x].lumOdd += lumOdd[j];
+      row[x].count += samples[j];
     }
   }
 }
 
 FloatImage Film::image() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::shared_mutex> lock(mutex_);
   FloatImage img(width_, height_);
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {
-      const size_t i = size_t(y) * width_ + x;
-      if (count_[i] > 0) img.set(x, y, sum_[i] / float(count_[i]));
+      const Pixel& p = pixels_[index(x, y)];
+      if (p.count > 0) img.set(x, y, p.sum / float(p.count));
     }
   return img;
 }
 
+PixelMoment Film::moment(const Pixel& p) {
+  PixelMoment pm;
+  pm.count = p.count;
+  if (pm.count == 0) return pm;
+  const float total = luminance(p.sum);
+  pm.mean = total / float(pm.count);
+  if (pm.count < 2) return pm;
+  // Samples of a pixel are indexed 0..c-1: (c + 1) / 2 even ones, c / 2 odd ones.
+  const float odd = p.lumOdd, even = total - odd;
+  pm.halfDiff = even / float((pm.count + 1) / 2) - odd / float(pm.count / 2);
+  return pm;
+}
+
 FilmMoments Film::moments() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const size_t n = sum_.size();
+  const size_t n = size_t(width_) * size_t(height_);
   FilmMoments m;
   m.mean.assign(n, 0.0f);
   m.halfDiff.assign(n, 0.0f);
-  m.count = count_;
-  for (size_t i = 0; i < n; ++i) {
-    const uint32_t c = count_[i];
-    if (c == 0) continue;
-    const float total = luminance(sum_[i]);
-    m.mean[i] = total / float(c);
-    if (c < 2) continue;
-    // Samples of a pixel are indexed 0..c-1: (c + 1) / 2 even ones, c / 2 odd ones.
-    const float odd = lumOdd_[i], even = total - odd;
-    m.halfDiff[i] = even / float((c + 1) / 2) - odd / float(c / 2);
-  }
+  m.count.assign(n, 0);
+  forEachMoment([&](int x, int y, const PixelMoment& pm) {
+    const size_t i = size_t(y) * size_t(width_) + size_t(x);
+    m.mean[i] = pm.mean;
+    m.halfDiff[i] = pm.halfDiff;
+    m.count[i] = pm.count;
+  });
   return m;
 }
 
 uint32_t Film::samples(int x, int y) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return count_[size_t(y) * width_ + x];
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  return pixels_[index(x, y)].count;
 }
 
 }  // namespace specula

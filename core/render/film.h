@@ -1,10 +1,13 @@
 #pragma once
 // Linear float film: per pixel the sum of radiance samples, the luminance sum of the odd-indexed
 // samples (even and odd halves give an honest error estimate, see error_estimate.h) and the sample
-// count. Tiles add whole passes under one lock per tile, in pass order, so the result does not
-// depend on thread count and previews are never torn.
+// count. Tiles add whole passes, in pass order, so the result does not depend on thread count,
+// and readers never see part of a tile.
+#include <algorithm>
 #include <cstdint>
 #include <mutex>
+#include <new>
+#include <shared_mutex>
 #include <vector>
 
 #include "core/image/float_image.h"
@@ -16,6 +19,13 @@ struct TileRect {
   int area() const { return (x1 - x0) * (y1 - y0); }
 };
 
+// One pixel's luminance statistics.
+struct PixelMoment {
+  float mean = 0;      // luminance mean
+  float halfDiff = 0;  // mean of even-indexed minus mean of odd-indexed samples (0 if < 2)
+  uint32_t count = 0;
+};
+
 // Per-pixel luminance statistics, row-major.
 struct FilmMoments {
   std::vector<float> mean;     // luminance mean
@@ -25,23 +35,63 @@ struct FilmMoments {
 
 class Film {
  public:
-  Film(int width, int height);
+  // tileSize: the renderer's tile grid. The film is stored tile by tile (each tile's pixels in one
+  // 64-byte aligned block), so adding a tile writes one contiguous block and neighbouring tiles
+  // added by different threads share no cache line.
+  explicit Film(int width, int height, int tileSize = 16);
   int width() const { return width_; }
   int height() const { return height_; }
-  // Adds per-pixel sums for a tile (row-major within the tile). samples[j] is how many samples
-  // pixel j took in this pass (0: it was not sampled).
+  // Adds per-pixel sums for a tile of the grid (row-major within the tile). samples[j] is how
+  // many samples pixel j took in this pass (0: it was not sampled). Threads may add different
+  // tiles at the same time; readers (image, moments, samples) see whole tiles only.
   void addTile(const TileRect& tile, const Color* sums, const float* lumOdd, const uint32_t* samples);
   // The current estimate (mean per pixel; pixels with no sample are black).
   FloatImage image() const;
   FilmMoments moments() const;
+  // Calls f(x, y, const PixelMoment&) for every pixel, in storage order, under the film's lock:
+  // the statistics without copying the film (the error estimate after each pass reads them so).
+  template <class F>
+  void forEachMoment(F&& f) const {
+    std::unique_lock<std::shared_mutex> lock(mutex_);
+    for (int ty = 0; ty < height_; ty += tile_)
+      for (int tx = 0; tx < width_; tx += tile_) {
+        const Pixel* block = &pixels_[blockIndex(tx, ty)];
+        for (int y = ty; y < std::min(ty + tile_, height_); ++y)
+          for (int x = tx; x < std::min(tx + tile_, width_); ++x)
+            f(x, y, moment(block[size_t(y - ty) * tile_ + (x - tx)]));
+      }
+  }
   uint32_t samples(int x, int y) const;
 
  private:
-  int width_, height_;
-  mutable std::mutex mutex_;
-  std::vector<Color> sum_;
-  std::vector<float> lumOdd_;
-  std::vector<uint32_t> count_;
+  struct Pixel {
+    Color sum{0.0f};
+    float lumOdd = 0.0f;
+    uint32_t count = 0;
+  };
+  template <class T>
+  struct CacheLineAllocator {  // 64-byte aligned storage for the tile blocks
+    using value_type = T;
+    CacheLineAllocator() = default;
+    template <class U>
+    CacheLineAllocator(const CacheLineAllocator<U>&) {}
+    T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+    void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(64)); }
+    bool operator==(const CacheLineAllocator&) const { return true; }
+    bool operator!=(const CacheLineAllocator&) const { return false; }
+  };
+  static PixelMoment moment(const Pixel& p);
+  // Index of the first pixel of the tile holding (x, y); x and y are multiples of the tile size.
+  size_t blockIndex(int x, int y) const { return (size_t(y / tile_) * tilesX_ + size_t(x / tile_)) * tileArea_; }
+  size_t index(int x, int y) const {
+    return blockIndex(x - x % tile_, y - y % tile_) + size_t(y % tile_) * tile_ + size_t(x % tile_);
+  }
+
+  int width_, height_, tile_, tilesX_;
+  size_t tileArea_;
+  // Shared by threads adding (disjoint) tiles, exclusive for readers.
+  mutable std::shared_mutex mutex_;
+  std::vector<Pixel, CacheLineAllocator<Pixel>> pixels_;
 };
 
 }  // namespace specula

@@ -57,7 +57,9 @@ class FlushToZero {
 }  // namespace
 
 Renderer::Renderer(const PreparedScene& scene, RenderOptions options)
-    : scene_(scene), options_(std::move(options)), film_(scene.image().width, scene.image().height) {
+    : scene_(scene),
+      options_(std::move(options)),
+      film_(scene.image().width, scene.image().height, std::max(1, options_.tileSize)) {
   const int w = film_.width(), h = film_.height(), ts = std::max(1, options_.tileSize);
   for (int y = 0; y < h; y += ts)
     for (int x = 0; x < w; x += ts) tiles_.push_back({x, y, std::min(x + ts, w), std::min(y + ts, h)});
@@ -88,13 +90,15 @@ void Renderer::PixelSums::add(Color c, uint32_t sample) {
   if (sample & 1u) odd += luminance(c);
 }
 
-PixelSampler Renderer::pixelSampler(uint32_t pixel, uint32_t sample) const {
+// Inlined into both tile loops: as calls, the ray came back through memory and stalled the
+// caller on a store-forwarding miss (perf, tests/bench/embree_baseline).
+[[gnu::always_inline]] inline PixelSampler Renderer::pixelSampler(uint32_t pixel, uint32_t sample) const {
   const RenderSettings& rs = scene_.settings();
   const uint32_t replicates = honestEstimate() && rs.sampler != SamplerType::Random ? 2 : 1;
   return PixelSampler(rs.sampler, rs.seed, pixel, sample, uint32_t(rs.spp), replicates);
 }
 
-Ray Renderer::cameraRay(int x, int y, const PixelSampler& sampler) const {
+[[gnu::always_inline]] inline Ray Renderer::cameraRay(int x, int y, const PixelSampler& sampler) const {
   // One sample per pixel is the pixel centre (no anti-aliasing, as the seed's figure 3a).
   const Vec2 j = scene_.settings().spp == 1 ? Vec2(0.5f, 0.5f) : sampler.pixel2D();
   return scene_.camera().generate(float(x) + j.x, float(y) + j.y);
@@ -141,11 +145,12 @@ void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuf
         else buf.samples[size_t(y - tile.y0) * w + (x - tile.x0)] = 0;
       }
       if (lanes == 0) continue;
+      // Declared once per segment: HitRecord's initialisers cost a 160-byte clear per packet.
+      Ray camRays[kLanes];
+      HitRecord recs[kLanes];
+      bool hits[kLanes];
+      PixelSampler samplers[kLanes];
       for (uint32_t s = pass.first; s < pass.first + pass.count; ++s) {
-        Ray camRays[kLanes];
-        HitRecord recs[kLanes];
-        bool hits[kLanes];
-        PixelSampler samplers[kLanes];
         for (int l = 0; l < lanes; ++l) {
           samplers[l] = pixelSampler(uint32_t(y) * uint32_t(film_.width()) + uint32_t(xs[l]), s);
           camRays[l] = cameraRay(xs[l], y, samplers[l]);
@@ -172,16 +177,18 @@ bool Renderer::tileActive(const TileRect& tile) const {
   return false;
 }
 
-bool Renderer::afterPass(uint32_t samplesSoFar) {
+bool Renderer::afterPass(uint32_t samplesSoFar, bool lastPass) {
   const RenderSettings& rs = scene_.settings();
   if (!honestEstimate()) return true;
-  const FilmMoments m = film_.moments();
-  estimatedRelError_ = estimateImageError(m).relativeRmse;
+  // Between passes the estimate is only for progress reports: without a listener the render
+  // does not pay for it until the end.
+  if (options_.onProgress || lastPass || rs.targetError) estimatedRelError_ = estimateImageError(film_).relativeRmse;
   if (!rs.targetError) return true;
   // Adaptive: a floor of samples before any pixel is judged, and near-black pixels are judged
   // against a tenth of the image's mean luminance.
   const uint32_t minSamples = std::min<uint32_t>(uint32_t(rs.spp), 16u);
   if (samplesSoFar < minSamples) return true;
+  const FilmMoments m = film_.moments();
   const size_t remaining = markConverged(m, film_.width(), film_.height(), *rs.targetError, minSamples, 0.1, active_);
   samplesPlanned_ = samplesDone_.load() + int64_t(remaining) * (rs.spp - int64_t(samplesSoFar));
   return remaining > 0;
@@ -247,9 +254,9 @@ RenderStats Renderer::run() {
     worker();
     for (auto& th : threads) th.join();
     if (failure) std::rethrow_exception(failure);
-    if (!stopped_ && !afterPass(pass.first + pass.count)) break;  // every pixel converged
+    if (!stopped_ && !afterPass(pass.first + pass.count, pi + 1 == passes_.size())) break;  // every pixel converged
   }
-  if (stopped_ && honestEstimate()) estimatedRelError_ = estimateImageError(film_.moments()).relativeRmse;
+  if (stopped_ && honestEstimate()) estimatedRelError_ = estimateImageError(film_).relativeRmse;
   stats.seconds = elapsed();
   stats.rays = rays_.load();
   stats.samples = samplesDone_.load();

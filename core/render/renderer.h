@@ -72,7 +72,7 @@ class Renderer {
   void renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
   bool tileActive(const TileRect& tile) const;
   // After a pass: the error estimate and, when adaptive, which pixels go on. False: all converged.
-  bool afterPass(uint32_t samplesSoFar);
+  bool afterPass(uint32_t samplesSoFar, bool lastPass);
   // The error estimate is honest for independent samples: the random sampler, or two independent
   // replicates of a stratified one, which adaptive renders use (see error_estimate.h).
   bool honestEstimate() const {

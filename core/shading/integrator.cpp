@@ -17,7 +17,7 @@ constexpr int kMaxShadowCrossings = 64;
 }  // namespace
 
 struct Integrator::Shading {
-  SurfaceHit hit;
+  const SurfaceHit& hit;
   Vec3 ngF;  // geometric normal on the viewer's side
   Vec3 nsF;  // shading normal on the viewer's side (normal-mapped, corrected)
   Vec3 wo;   // towards the viewer, unit
@@ -57,12 +57,15 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
 
   const Material& m = scene_.materials()[scene_.objectMaterials()[target.index]];
   const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;  // only textures read uv
-  Shading sh{embree.surface(rec, ray, m.normalMap >= 0, uvs), {}, {}, -ray.d, {}, &m};  // the hit built in place
+  // The hit is built in place and referred to (an aggregate holding it made GCC clear the whole
+  // struct with rep stos before every surface() call).
+  const SurfaceHit surface = embree.surface(rec, ray, m.normalMap >= 0, uvs);
+  Shading sh{surface, {}, {}, -ray.d, {}, &m};
   const bool outside = dot(sh.wo, sh.hit.ng) >= 0.0f;
-  sh.ngF = outside ? sh.hit.ng : -sh.hit.ng;
+  sh.ngF = negateIf(sh.hit.ng, !outside);
   Vec3 ns = sh.hit.ns;
   if (m.normalMap >= 0 && sh.hit.hasUV) ns = applyNormalMap(sh.hit, scene_.textures()[m.normalMap].eval(sh.hit.uv));
-  sh.nsF = outside ? ns : -ns;
+  sh.nsF = negateIf(ns, !outside);
   if (sh.nsF != sh.ngF) sh.nsF = ensureValidReflection(sh.ngF, sh.wo, sh.nsF);
   sh.rho = m.color.texture >= 0 ? scene_.textures()[m.color.texture].eval(sh.hit.uv) : m.color.constant;
 

@@ -257,12 +257,12 @@ int main(int argc, char** argv) {
   // Four runs per repetition, in rotating order: the baseline and Specula, each with camera rays
   // one by one and as coherent packets of 8. Ratios are per repetition (runs back to back) of
   // Specula's faster path to the baseline's faster path, then the median over repetitions.
-  std::printf("%-22s %3s %10s %10s %8s %8s %8s %8s %6s %6s %6s\n", "scene", "thr", "base rays", "spec rays",
-              "base1", "base8", "spec1", "spec8", "ratio", "spread", "cpu");
+  std::printf("%-22s %3s %10s %10s %8s %8s %8s %8s %6s %6s %6s %5s %5s\n", "scene", "thr", "base rays", "spec rays",
+              "base1", "base8", "spec1", "spec8", "ratio", "spread", "cpu", "ubase", "uspec");
   for (const auto& file : scenes) {
     const SceneDesc d = api::loadSceneFile(file, root);
     for (int threads : {1, 2}) {
-      std::vector<double> rate[4], cpu[4], ratio, cpuRatio;
+      std::vector<double> rate[4], cpu[4], util[4], ratio, cpuRatio;
       Measure m[4]{};
       for (int rep = 0; rep < reps; ++rep) {
         for (int k = 0; k < 4; ++k) {
@@ -271,6 +271,7 @@ int main(int argc, char** argv) {
           m[v] = v < 2 ? runBaseline(d, threads, v == 1) : runSpecula(d, threads, v == 3);
           rate[v].push_back(double(m[v].rays) / m[v].seconds / 1e6);
           cpu[v].push_back(double(m[v].rays) / m[v].cpuSeconds / 1e6);
+          util[v].push_back(m[v].cpuSeconds / m[v].seconds);  // cores kept busy
         }
         if (only >= 0) continue;
         ratio.push_back(std::max(rate[2].back(), rate[3].back()) / std::max(rate[0].back(), rate[1].back()));
@@ -282,10 +283,12 @@ int main(int argc, char** argv) {
       }
       std::vector<double> r = ratio;
       std::sort(r.begin(), r.end());
-      std::printf("%-22s %3d %10llu %10llu %8.2f %8.2f %8.2f %8.2f %5.0f%% %5.0f%% %5.0f%%\n", file.stem().c_str(),
+      std::printf("%-22s %3d %10llu %10llu %8.2f %8.2f %8.2f %8.2f %5.0f%% %5.0f%% %5.0f%% %5.2f %5.2f\n",
+                  file.stem().c_str(),
                   threads, static_cast<unsigned long long>(m[0].rays), static_cast<unsigned long long>(m[2].rays),
                   median(rate[0]), median(rate[1]), median(rate[2]), median(rate[3]), 100.0 * median(ratio),
-                  100.0 * (r[3 * r.size() / 4] - r[r.size() / 4]), 100.0 * median(cpuRatio));
+                  100.0 * (r[3 * r.size() / 4] - r[r.size() / 4]), 100.0 * median(cpuRatio), median(util[1]),
+                  median(util[3]));
       for (int v = 1; v < 4; ++v)
         if (m[v].rays != m[0].rays) std::printf("  warning: variant %d traced %llu rays\n", v,
                                                  static_cast<unsigned long long>(m[v].rays));
