@@ -62,6 +62,18 @@ inline Vec3 safeNormalize(Vec3 v, Vec3 fallback) {
 }
 inline Vec3 normalize(Vec3 v) { return v / length(v); }
 
+// v read as three separate floats, for a Vec3 that another function has just written to memory:
+// GCC 12 may otherwise read (y, z) as one 8-byte load spanning two of the writer's stores, which
+// waits for both to complete (a store-forwarding stall; perf showed it in Integrator::shade). The
+// empty asm keeps the three loads apart and costs no instruction.
+inline Vec3 loadSeparately(const Vec3& v) {
+  float x = v.x, y = v.y, z = v.z;
+#if defined(__x86_64__) || defined(__i386__)
+  asm("" : "+x"(x), "+x"(y), "+x"(z));
+#endif
+  return {x, y, z};
+}
+
 // -v when `negate`, else v, bit for bit like the conditional (sign flips are exact), but computed
 // in registers: GCC 12 copies a conditionally chosen Vec3 through memory and stalls on it.
 inline Vec3 negateIf(Vec3 v, bool negate) {

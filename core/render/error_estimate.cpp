@@ -13,21 +13,39 @@ constexpr int kRadius = 2;
 
 }  // namespace
 
-ImageErrorEstimate estimateImageError(const Film& film) {
-  ImageErrorEstimate e;
-  double sumMean = 0, sumErr2 = 0;
-  size_t n = 0;
-  bool complete = true;  // every pixel has 2 samples or more
-  film.forEachMoment([&](int, int, const PixelMoment& pm) {
-    complete = complete && pm.count >= 2;
-    sumMean += pm.mean;
-    sumErr2 += 0.25 * double(pm.halfDiff) * double(pm.halfDiff);
-    ++n;
-  });
-  if (!complete || n == 0) return e;
-  e.meanLuminance = sumMean / double(n);
-  e.relativeRmse = e.meanLuminance > 0 ? std::sqrt(sumErr2 / double(n)) / e.meanLuminance : 0.0;
+void ErrorSums::add(const PixelMoment& pm) {
+  complete = complete && pm.count >= 2;
+  sumMean += pm.mean;
+  sumErr2 += 0.25 * double(pm.halfDiff) * double(pm.halfDiff);
+  ++pixels;
+}
+
+ErrorSums& ErrorSums::operator+=(const ErrorSums& o) {
+  sumMean += o.sumMean;
+  sumErr2 += o.sumErr2;
+  pixels += o.pixels;
+  complete = complete && o.complete;
+  return *this;
+}
+
+ErrorSums tileErrorSums(const Film& film, const TileRect& tile) {
+  ErrorSums e;
+  film.forEachMomentIn(tile, [&](int, int, const PixelMoment& pm) { e.add(pm); });
   return e;
+}
+
+ImageErrorEstimate estimateImageError(const ErrorSums& sums) {
+  ImageErrorEstimate e;
+  if (!sums.complete || sums.pixels == 0) return e;
+  e.meanLuminance = sums.sumMean / double(sums.pixels);
+  e.relativeRmse = e.meanLuminance > 0 ? std::sqrt(sums.sumErr2 / double(sums.pixels)) / e.meanLuminance : 0.0;
+  return e;
+}
+
+ImageErrorEstimate estimateImageError(const Film& film) {
+  ErrorSums e;
+  film.forEachMoment([&](int, int, const PixelMoment& pm) { e.add(pm); });
+  return estimateImageError(e);
 }
 
 size_t markConverged(const FilmMoments& m, int width, int height, double target, uint32_t minSamples,

@@ -16,7 +16,18 @@ struct ImageErrorEstimate {
   double meanLuminance = 0;
 };
 
-ImageErrorEstimate estimateImageError(const Film& film);
+// The sums behind the estimate, for part of the film: renderers keep one per tile, taken right
+// after the tile is added, and combine them in tile order (deterministic) after each pass.
+struct ErrorSums {
+  double sumMean = 0, sumErr2 = 0;
+  size_t pixels = 0;
+  bool complete = true;  // every pixel has 2 samples or more
+  void add(const PixelMoment& pm);
+  ErrorSums& operator+=(const ErrorSums& o);
+};
+ErrorSums tileErrorSums(const Film& film, const TileRect& tile);
+ImageErrorEstimate estimateImageError(const ErrorSums& sums);
+ImageErrorEstimate estimateImageError(const Film& film);  // the whole film
 
 // Adaptive sampling decision: marks pixels whose estimated relative standard error is below
 // `target` as converged (active[i] = 0). The per-pixel error is the 5x5 average of (A - B)^2 / 4

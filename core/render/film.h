@@ -61,7 +61,22 @@ class Film {
             f(x, y, moment(block[size_t(y - ty) * tile_ + (x - tx)]));
       }
   }
+  // The same for the pixels of one tile of the grid (shared lock: other tiles may be added
+  // meanwhile, not this one).
+  template <class F>
+  void forEachMomentIn(const TileRect& tile, F&& f) const {
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    const Pixel* block = &pixels_[blockIndex(tile.x0, tile.y0)];
+    for (int y = tile.y0; y < tile.y1; ++y)
+      for (int x = tile.x0; x < tile.x1; ++x) f(x, y, moment(block[size_t(y - tile.y0) * tile_ + (x - tile.x0)]));
+  }
   uint32_t samples(int x, int y) const;
+  // Asks the CPU to fetch a tile's block into its cache (a hint: call it before rendering the
+  // tile, so adding the tile does not wait for memory).
+  void prefetchTile(const TileRect& tile) const {
+    const char* p = reinterpret_cast<const char*>(&pixels_[blockIndex(tile.x0, tile.y0)]);
+    for (size_t off = 0; off < tileArea_ * sizeof(Pixel); off += 64) __builtin_prefetch(p + off, 1, 2);
+  }
 
  private:
   struct Pixel {

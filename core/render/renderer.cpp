@@ -70,6 +70,7 @@ Renderer::Renderer(const PreparedScene& scene, RenderOptions options)
   }
   if (options_.threads <= 0) options_.threads = int(std::max(1u, std::thread::hardware_concurrency()));
   active_.assign(size_t(w) * h, 1);
+  tileErrors_.assign(tiles_.size(), ErrorSums{0, 0, 0, false});  // nothing known before a tile is added
   samplesPlanned_ = int64_t(w) * h * scene.settings().spp;
 }
 
@@ -84,7 +85,7 @@ bool Renderer::shouldStop(bool firstPass) const {
   return !firstPass && limit && elapsed() >= *limit;
 }
 
-void Renderer::PixelSums::add(Color c, uint32_t sample) {
+[[gnu::always_inline]] inline void Renderer::PixelSums::add(Color c, uint32_t sample) {
   c = finiteSample(c);
   sum += c;
   if (sample & 1u) odd += luminance(c);
@@ -177,12 +178,21 @@ bool Renderer::tileActive(const TileRect& tile) const {
   return false;
 }
 
-bool Renderer::afterPass(uint32_t samplesSoFar, bool lastPass) {
+double Renderer::currentEstimate() const {
+  ErrorSums sums;
+  for (const ErrorSums& t : tileErrors_) sums += t;
+  return estimateImageError(sums).relativeRmse;
+}
+
+bool Renderer::estimateAfter(size_t pass) const {
+  return honestEstimate() &&
+         (options_.onProgress || scene_.settings().targetError || pass + 1 == passes_.size());
+}
+
+bool Renderer::afterPass(size_t pass, uint32_t samplesSoFar) {
   const RenderSettings& rs = scene_.settings();
   if (!honestEstimate()) return true;
-  // Between passes the estimate is only for progress reports: without a listener the render
-  // does not pay for it until the end.
-  if (options_.onProgress || lastPass || rs.targetError) estimatedRelError_ = estimateImageError(film_).relativeRmse;
+  if (estimateAfter(pass)) estimatedRelError_ = currentEstimate();
   if (!rs.targetError) return true;
   // Adaptive: a floor of samples before any pixel is judged, and near-black pixels are judged
   // against a tenth of the image's mean luminance.
@@ -232,9 +242,12 @@ RenderStats Renderer::run() {
         }
         if (!tileActive(tiles_[t])) continue;
         uint64_t rays = 0;
+        film_.prefetchTile(tiles_[t]);
         if (options_.cameraPackets) renderTilePackets(tiles_[t], pass, buffers, rays);
         else renderTile(tiles_[t], pass, buffers, rays);
         film_.addTile(tiles_[t], buffers.sums.data(), buffers.lumOdd.data(), buffers.samples.data());
+        // The tile's share of the error estimate, while its pixels are in this core's cache.
+        if (estimateAfter(pi)) tileErrors_[t] = tileErrorSums(film_, tiles_[t]);
         int64_t samples = 0;
         for (int k = 0; k < tiles_[t].area(); ++k) samples += buffers.samples[k];
         report(samples, rays);
@@ -254,8 +267,9 @@ RenderStats Renderer::run() {
     worker();
     for (auto& th : threads) th.join();
     if (failure) std::rethrow_exception(failure);
-    if (!stopped_ && !afterPass(pass.first + pass.count, pi + 1 == passes_.size())) break;  // every pixel converged
+    if (!stopped_ && !afterPass(pi, pass.first + pass.count)) break;  // every pixel converged
   }
+  // Stopped part-way through a pass: some tiles' sums may be older than the film.
   if (stopped_ && honestEstimate()) estimatedRelError_ = estimateImageError(film_).relativeRmse;
   stats.seconds = elapsed();
   stats.rays = rays_.load();

@@ -12,6 +12,7 @@
 #include <functional>
 #include <optional>
 
+#include "core/render/error_estimate.h"
 #include "core/render/film.h"
 #include "core/render/sampler.h"
 #include "core/scene/prepared_scene.h"
@@ -72,7 +73,11 @@ class Renderer {
   void renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
   bool tileActive(const TileRect& tile) const;
   // After a pass: the error estimate and, when adaptive, which pixels go on. False: all converged.
-  bool afterPass(uint32_t samplesSoFar, bool lastPass);
+  bool afterPass(size_t pass, uint32_t samplesSoFar);
+  // Whether the error estimate is taken after `pass`: for a progress listener, an adaptive
+  // render, or the last pass; the tiles then keep their error sums during that pass.
+  bool estimateAfter(size_t pass) const;
+  double currentEstimate() const;  // from tileErrors_; -1 while unknown
   // The error estimate is honest for independent samples: the random sampler, or two independent
   // replicates of a stratified one, which adaptive renders use (see error_estimate.h).
   bool honestEstimate() const {
@@ -91,6 +96,7 @@ class Renderer {
   std::atomic<uint64_t> rays_{0};
   std::atomic<bool> stopped_{false};
   std::vector<uint8_t> active_;  // per pixel; changed only between passes
+  std::vector<ErrorSums> tileErrors_;  // per tile, as of its last pass (when honestEstimate())
   std::atomic<int64_t> samplesPlanned_{0};
   std::atomic<double> estimatedRelError_{-1};
   std::mutex progressMutex_;

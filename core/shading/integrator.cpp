@@ -60,10 +60,11 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
   // The hit is built in place and referred to (an aggregate holding it made GCC clear the whole
   // struct with rep stos before every surface() call).
   const SurfaceHit surface = embree.surface(rec, ray, m.normalMap >= 0, uvs);
-  Shading sh{surface, {}, {}, -ray.d, {}, &m};
-  const bool outside = dot(sh.wo, sh.hit.ng) >= 0.0f;
-  sh.ngF = negateIf(sh.hit.ng, !outside);
-  Vec3 ns = sh.hit.ns;
+  const Vec3 ng = loadSeparately(surface.ng);
+  Shading sh{surface, {}, {}, -loadSeparately(ray.d), {}, &m};
+  const bool outside = dot(sh.wo, ng) >= 0.0f;
+  sh.ngF = negateIf(ng, !outside);
+  Vec3 ns = loadSeparately(surface.ns);
   if (m.normalMap >= 0 && sh.hit.hasUV) ns = applyNormalMap(sh.hit, scene_.textures()[m.normalMap].eval(sh.hit.uv));
   sh.nsF = negateIf(ns, !outside);
   if (sh.nsF != sh.ngF) sh.nsF = ensureValidReflection(sh.ngF, sh.wo, sh.nsF);
