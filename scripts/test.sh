@@ -4,4 +4,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 ./scripts/build.sh -DSPECULA_WERROR=ON
-ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --parallel "$(nproc)" --timeout 900
+ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --no-tests=error --parallel "$(nproc)" --timeout 900

@@ -15,6 +15,8 @@ function(specula_test_folder name folder)
 endfunction()
 
 specula_test_folder(unit_tests unit)
+# Its own program: it replaces the global operator new to count allocations.
+specula_test_folder(allocation_tests allocation)
 specula_test_folder(accuracy_tests accuracy)
 specula_test_folder(robustness_tests robustness)
 specula_test_folder(cli_tests cli)

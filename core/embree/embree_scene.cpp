@@ -202,17 +202,4 @@ SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray, bool tange
   return {};
 }
 
-HitTarget EmbreeScene::target(const HitRecord& hit) const {
-  const GeomInfo& g = geoms_[hit.geomID];
-  switch (g.kind) {
-    case GeomKind::Mesh: return {HitTarget::Kind::Object, geometry_.meshObjects[g.mesh]};
-    case GeomKind::Spheres: return {HitTarget::Kind::Object, geometry_.spheres.ids[hit.primID]};
-    case GeomKind::Ellipsoids: return {HitTarget::Kind::Object, geometry_.ellipsoids.ids[hit.primID]};
-    case GeomKind::Planes: return {HitTarget::Kind::Object, geometry_.planes.ids[hit.primID]};
-    case GeomKind::Rectangles: return {HitTarget::Kind::Object, geometry_.rectangles.ids[hit.primID]};
-    case GeomKind::AreaLights: return {HitTarget::Kind::AreaLight, geometry_.areaLights.ids[hit.primID]};
-  }
-  return {HitTarget::Kind::Object, -1};
-}
-
 }  // namespace specula

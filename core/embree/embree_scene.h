@@ -52,7 +52,18 @@ class EmbreeScene {
   // tangents = false lets triangle hits skip dpdu/dpdv, uvs = false their uv too (then hasUV is
   // false); analytic shapes always compute both.
   SurfaceHit surface(const HitRecord& hit, const Ray& ray, bool tangents = true, bool uvs = true) const;
-  HitTarget target(const HitRecord& hit) const;
+  HitTarget target(const HitRecord& hit) const {  // inline: once per hit
+    const GeomInfo& g = geoms_[hit.geomID];
+    switch (g.kind) {
+      case GeomKind::Mesh: return {HitTarget::Kind::Object, geometry_.meshObjects[g.mesh]};
+      case GeomKind::Spheres: return {HitTarget::Kind::Object, geometry_.spheres.ids[hit.primID]};
+      case GeomKind::Ellipsoids: return {HitTarget::Kind::Object, geometry_.ellipsoids.ids[hit.primID]};
+      case GeomKind::Planes: return {HitTarget::Kind::Object, geometry_.planes.ids[hit.primID]};
+      case GeomKind::Rectangles: return {HitTarget::Kind::Object, geometry_.rectangles.ids[hit.primID]};
+      case GeomKind::AreaLights: return {HitTarget::Kind::AreaLight, geometry_.areaLights.ids[hit.primID]};
+    }
+    return {HitTarget::Kind::Object, -1};
+  }
   const GeometrySet& geometry() const { return geometry_; }
   bool hasUserGeometry() const { return hasUserGeometry_; }
 

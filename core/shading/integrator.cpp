@@ -160,7 +160,7 @@ float Integrator::visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats
   return visibility(Ray{origin, target - origin}, kShadowTMax, stats);
 }
 
-float Integrator::visibility(const Ray& ray, float tmax, TraceStats& stats) const {
+inline float Integrator::visibility(const Ray& ray, float tmax, TraceStats& stats) const {
   if (!scene_.features().transmission) {
     ++stats.rays;
     return scene_.embree().occluded(ray, 0.0f, tmax) ? 0.0f : 1.0f;
