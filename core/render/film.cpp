@@ -44,19 +44,6 @@ FloatImage Film::image() const {
   return img;
 }
 
-PixelMoment Film::moment(const Pixel& p) {
-  PixelMoment pm;
-  pm.count = p.count;
-  if (pm.count == 0) return pm;
-  const float total = luminance(p.sum);
-  pm.mean = total / float(pm.count);
-  if (pm.count < 2) return pm;
-  // Samples of a pixel are indexed 0..c-1: (c + 1) / 2 even ones, c / 2 odd ones.
-  const float odd = p.lumOdd, even = total - odd;
-  pm.halfDiff = even / float((pm.count + 1) / 2) - odd / float(pm.count / 2);
-  return pm;
-}
-
 FilmMoments Film::moments() const {
   const size_t n = size_t(width_) * size_t(height_);
   FilmMoments m;

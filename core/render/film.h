@@ -95,7 +95,18 @@ class Film {
     bool operator==(const CacheLineAllocator&) const { return true; }
     bool operator!=(const CacheLineAllocator&) const { return false; }
   };
-  static PixelMoment moment(const Pixel& p);
+  static PixelMoment moment(const Pixel& p) {  // inline: once per pixel in the error sums
+    PixelMoment pm;
+    pm.count = p.count;
+    if (pm.count == 0) return pm;
+    const float total = luminance(p.sum);
+    pm.mean = total / float(pm.count);
+    if (pm.count < 2) return pm;
+    // Samples of a pixel are indexed 0..c-1: (c + 1) / 2 even ones, c / 2 odd ones.
+    const float odd = p.lumOdd, even = total - odd;
+    pm.halfDiff = even / float((pm.count + 1) / 2) - odd / float(pm.count / 2);
+    return pm;
+  }
   // Index of the first pixel of the tile holding (x, y); x and y are multiples of the tile size.
   size_t blockIndex(int x, int y) const { return (size_t(y / tile_) * tilesX_ + size_t(x / tile_)) * tileArea_; }
   size_t index(int x, int y) const {
