@@ -205,10 +205,19 @@ bool Renderer::afterPass(size_t pass, uint32_t samplesSoFar) {
 }
 
 void Renderer::report(int64_t samples, uint64_t rays) {
+  if (!options_.onProgress) {
+    tilesDone_.fetch_add(1);
+    samplesDone_.fetch_add(samples);
+    rays_.fetch_add(rays);
+    return;
+  }
+  // Counted and reported under one lock: counted outside it, two threads could report out of
+  // order (a listener would see progress go back). The film's lock used to hide this by
+  // serialising the threads just before; it is shared now.
+  std::lock_guard<std::mutex> lock(progressMutex_);
   const int64_t tiles = tilesDone_.fetch_add(1) + 1;
   const int64_t done = samplesDone_.fetch_add(samples) + samples;
   const uint64_t totalRays = rays_.fetch_add(rays) + rays;
-  if (!options_.onProgress) return;
   RenderProgress p;
   p.tilesDone = tiles;
   p.tilesTotal = int64_t(tiles_.size() * passes_.size());
@@ -217,7 +226,6 @@ void Renderer::report(int64_t samples, uint64_t rays) {
   p.estimatedRelError = estimatedRelError_.load();
   p.rays = totalRays;
   p.elapsedS = elapsed();
-  std::lock_guard<std::mutex> lock(progressMutex_);
   options_.onProgress(p);
 }
 
