@@ -13,6 +13,8 @@ Film::Film(int width, int height, int tileSize)
       pixels_(size_t(tilesX_) * size_t((height + tile_ - 1) / tile_) * tileArea_) {
   // Pixel is 20 bytes: a block of tileArea_ pixels starts on a cache line when tileArea_ * 20 is
   // a multiple of 64 (tile sizes divisible by 4); other sizes still work, merely share lines.
+  for (int y = 0; y < height; y += tile_)
+    for (int x = 0; x < width; x += tile_) tiles_.push_back({x, y, std::min(x + tile_, width), std::min(y + tile_, height)});
 }
 
 void Film::addTile(const TileRect& tile, const Color* sums, const float* lumOdd, const uint32_t* samples) {
@@ -36,11 +38,10 @@ void Film::addTile(const TileRect& tile, const Color* sums, const float* lumOdd,
 FloatImage Film::image() const {
   std::unique_lock<std::shared_mutex> lock(mutex_);
   FloatImage img(width_, height_);
-  for (int y = 0; y < height_; ++y)
-    for (int x = 0; x < width_; ++x) {
-      const Pixel& p = pixels_[index(x, y)];
+  for (const TileRect& t : tiles_)
+    visit(t, [&](int x, int y, const Pixel& p) {
       if (p.count > 0) img.set(x, y, p.sum / float(p.count));
-    }
+    });
   return img;
 }
 

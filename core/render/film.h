@@ -41,6 +41,9 @@ class Film {
   explicit Film(int width, int height, int tileSize = 16);
   int width() const { return width_; }
   int height() const { return height_; }
+  // The tile grid, row by row (edge tiles cut to the image): the tiles addTile takes.
+  const std::vector<TileRect>& tiles() const { return tiles_; }
+  int tileSize() const { return tile_; }
   // Adds per-pixel sums for a tile of the grid (row-major within the tile). samples[j] is how
   // many samples pixel j took in this pass (0: it was not sampled). Threads may add different
   // tiles at the same time; readers (image, moments, samples) see whole tiles only.
@@ -48,27 +51,19 @@ class Film {
   // The current estimate (mean per pixel; pixels with no sample are black).
   FloatImage image() const;
   FilmMoments moments() const;
-  // Calls f(x, y, const PixelMoment&) for every pixel, in storage order, under the film's lock:
-  // the statistics without copying the film (the error estimate after each pass reads them so).
+  // Calls f(x, y, const PixelMoment&) for every pixel, tile by tile, under the film's lock: the
+  // statistics without copying the film (the error estimate reads them so).
   template <class F>
   void forEachMoment(F&& f) const {
     std::unique_lock<std::shared_mutex> lock(mutex_);
-    for (int ty = 0; ty < height_; ty += tile_)
-      for (int tx = 0; tx < width_; tx += tile_) {
-        const Pixel* block = &pixels_[blockIndex(tx, ty)];
-        for (int y = ty; y < std::min(ty + tile_, height_); ++y)
-          for (int x = tx; x < std::min(tx + tile_, width_); ++x)
-            f(x, y, moment(block[size_t(y - ty) * tile_ + (x - tx)]));
-      }
+    for (const TileRect& t : tiles_) visit(t, [&](int x, int y, const Pixel& p) { f(x, y, moment(p)); });
   }
   // The same for the pixels of one tile of the grid (shared lock: other tiles may be added
   // meanwhile, not this one).
   template <class F>
   void forEachMomentIn(const TileRect& tile, F&& f) const {
     std::shared_lock<std::shared_mutex> lock(mutex_);
-    const Pixel* block = &pixels_[blockIndex(tile.x0, tile.y0)];
-    for (int y = tile.y0; y < tile.y1; ++y)
-      for (int x = tile.x0; x < tile.x1; ++x) f(x, y, moment(block[size_t(y - tile.y0) * tile_ + (x - tile.x0)]));
+    visit(tile, [&](int x, int y, const Pixel& p) { f(x, y, moment(p)); });
   }
   uint32_t samples(int x, int y) const;
   // Asks the CPU to fetch a tile's block into its cache (a hint: call it before rendering the
@@ -112,9 +107,17 @@ class Film {
   size_t index(int x, int y) const {
     return blockIndex(x - x % tile_, y - y % tile_) + size_t(y % tile_) * tile_ + size_t(x % tile_);
   }
+  // f(x, y, const Pixel&) for the pixels of a tile of the grid, row by row; the caller locks.
+  template <class F>
+  void visit(const TileRect& tile, F&& f) const {
+    const Pixel* block = &pixels_[blockIndex(tile.x0, tile.y0)];
+    for (int y = tile.y0; y < tile.y1; ++y)
+      for (int x = tile.x0; x < tile.x1; ++x) f(x, y, block[size_t(y - tile.y0) * tile_ + (x - tile.x0)]);
+  }
 
   int width_, height_, tile_, tilesX_;
   size_t tileArea_;
+  std::vector<TileRect> tiles_;
   // Shared by threads adding (disjoint) tiles, exclusive for readers.
   mutable std::shared_mutex mutex_;
   std::vector<Pixel, CacheLineAllocator<Pixel>> pixels_;

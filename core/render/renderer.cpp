@@ -59,10 +59,10 @@ class FlushToZero {
 Renderer::Renderer(const PreparedScene& scene, RenderOptions options)
     : scene_(scene),
       options_(std::move(options)),
-      film_(scene.image().width, scene.image().height, std::max(1, options_.tileSize)) {
-  const int w = film_.width(), h = film_.height(), ts = std::max(1, options_.tileSize);
-  for (int y = 0; y < h; y += ts)
-    for (int x = 0; x < w; x += ts) tiles_.push_back({x, y, std::min(x + ts, w), std::min(y + ts, h)});
+      film_(scene.image().width, scene.image().height, options_.tileSize),
+      tiles_(film_.tiles()) {
+  const int w = film_.width(), h = film_.height();
+  replicates_ = honestEstimate() && scene.settings().sampler != SamplerType::Random ? 2 : 1;
   uint32_t first = 0;
   for (uint32_t n : passSizes(uint32_t(scene.settings().spp))) {
     passes_.push_back({first, n});
@@ -95,8 +95,7 @@ bool Renderer::shouldStop(bool firstPass) const {
 // caller on a store-forwarding miss (perf, tests/bench/embree_baseline).
 [[gnu::always_inline]] inline PixelSampler Renderer::pixelSampler(uint32_t pixel, uint32_t sample) const {
   const RenderSettings& rs = scene_.settings();
-  const uint32_t replicates = honestEstimate() && rs.sampler != SamplerType::Random ? 2 : 1;
-  return PixelSampler(rs.sampler, rs.seed, pixel, sample, uint32_t(rs.spp), replicates);
+  return PixelSampler(rs.sampler, rs.seed, pixel, sample, uint32_t(rs.spp), replicates_);
 }
 
 [[gnu::always_inline]] inline Ray Renderer::cameraRay(int x, int y, const PixelSampler& sampler) const {
@@ -239,7 +238,7 @@ RenderStats Renderer::run() {
     std::mutex failureMutex;
     auto work = [&] {
       const FlushToZero ftz;
-      const size_t maxArea = size_t(options_.tileSize) * options_.tileSize;
+      const size_t maxArea = size_t(film_.tileSize()) * size_t(film_.tileSize());
       TileBuffers buffers{std::vector<Color>(maxArea), std::vector<float>(maxArea), std::vector<uint32_t>(maxArea)};
       while (!stopped_.load(std::memory_order_relaxed)) {
         const size_t t = next.fetch_add(1);

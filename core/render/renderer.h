@@ -90,7 +90,9 @@ class Renderer {
   const PreparedScene& scene_;
   RenderOptions options_;
   Film film_;
-  std::vector<TileRect> tiles_;
+  const std::vector<TileRect>& tiles_;  // the film's grid
+  // Stratified patterns per pixel: 2 independent ones when the error estimate must be honest.
+  uint32_t replicates_ = 1;
   std::vector<Pass> passes_;
   std::atomic<int64_t> tilesDone_{0}, samplesDone_{0};
   std::atomic<uint64_t> rays_{0};
