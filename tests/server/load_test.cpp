@@ -7,18 +7,15 @@
 #include <iostream>
 
 #include "server/load_client.h"
+#include "support/sanitized_build.h"
 
 namespace specula::test {
 namespace {
 
-// The server under test is built like this test. Sanitizers keep shadow memory and (ASan) a
-// 256 MiB quarantine of freed blocks, and run the server several times slower: there the bound
-// is on growth-free operation at their footprint, and the run is shorter.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+// Sanitizers keep shadow memory and (ASan) a 256 MiB quarantine of freed blocks, and run the
+// server several times slower: there the bound is on growth-free operation at their footprint,
+// and the run is shorter.
+constexpr bool kSanitized = kSanitizedBuild;
 
 TEST(ServerLoad, ManyConnectionsLoseNoJobAndHonourTheQueueBound) {
   LoadSettings s;

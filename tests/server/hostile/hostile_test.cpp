@@ -5,18 +5,14 @@
 #include <map>
 
 #include "server/hostile/hostile_env.h"
+#include "support/sanitized_build.h"
 
 namespace specula::test::hostile {
 namespace {
 
-// The server under test is built like this test. Under ASan/TSan (scripts/sanitize.sh) it runs
-// several to tens of times slower (ASan's slow unwinder on every allocation: a 300k-vertex scene
-// takes 70 s); there the time budgets are scaled, and only the normal build checks them as given.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kTimeScale = 15;
-#else
-constexpr int kTimeScale = 1;
-#endif
+// Under ASan/TSan the server runs several to tens of times slower (ASan's slow unwinder on every
+// allocation: a 300k-vertex scene takes 70 s); there the time budgets are scaled.
+constexpr int kTimeScale = kSanitizedBuild ? 15 : 1;
 
 using nlohmann::json;
 using std::chrono::milliseconds;
