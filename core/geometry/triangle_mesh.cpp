@@ -43,11 +43,8 @@ SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, fl
   const auto& tri = mesh.indices[prim];
   // Loaded component by component: a struct copy went through integer registers and the stack
   // and stalled on store forwarding (GCC 12).
-  const auto corner = [&](int k) {
-    const Vec3& v = mesh.positions[tri[k]];
-    return Vec3(v.x, v.y, v.z);
-  };
-  const Vec3 p0 = corner(0), p1 = corner(1), p2 = corner(2);
+  const Vec3 p0 = loadSeparately(mesh.positions[tri[0]]), p1 = loadSeparately(mesh.positions[tri[1]]),
+             p2 = loadSeparately(mesh.positions[tri[2]]);
   const float b0 = 1.0f - b1 - b2;
 
   // The hit is rebuilt from the barycentrics (never from o + t d) with pbrt's bound

@@ -62,10 +62,10 @@ inline Vec3 safeNormalize(Vec3 v, Vec3 fallback) {
 }
 inline Vec3 normalize(Vec3 v) { return v / length(v); }
 
-// v read as three separate floats, for a Vec3 that another function has just written to memory:
-// GCC 12 may otherwise read (y, z) as one 8-byte load spanning two of the writer's stores, which
-// waits for both to complete (a store-forwarding stall; perf showed it in Integrator::shade). The
-// empty asm keeps the three loads apart and costs no instruction.
+// v read as three separate floats, for a Vec3 read from memory on a hot path. GCC 12 may otherwise
+// copy it through integer registers and the stack, or read (y, z) as one 8-byte load spanning two
+// stores, which waits for both (store-forwarding stalls; perf showed them in triangleSurface and
+// Integrator::shade). The empty asm keeps the three loads apart and costs no instruction.
 inline Vec3 loadSeparately(const Vec3& v) {
   float x = v.x, y = v.y, z = v.z;
 #if defined(__x86_64__) || defined(__i386__)
