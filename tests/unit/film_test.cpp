@@ -85,6 +85,12 @@ TEST(FilmTest, TileStorageGivesRowMajorResultsForSizesNotMultipleOfTheTile) {
   for (const int ts : {16, 5, 1}) {
     const int w = 37, h = 21;
     Film film(w, h, ts);
+    const std::vector<TileRect> tiles = grid(w, h, ts);
+    ASSERT_EQ(film.tiles().size(), tiles.size());
+    for (size_t i = 0; i < tiles.size(); ++i) {
+      const TileRect& a = film.tiles()[i];
+      ASSERT_TRUE(a.x0 == tiles[i].x0 && a.y0 == tiles[i].y0 && a.x1 == tiles[i].x1 && a.y1 == tiles[i].y1) << i;
+    }
     for (int pass = 0; pass < 3; ++pass)
       for (const TileRect& t : grid(w, h, ts)) addPass(film, t, pass, 2);
     SCOPED_TRACE(ts);
