@@ -23,6 +23,13 @@ void putTime(nlohmann::json& j, const char* key, const std::optional<double>& t)
   if (t) j[key] = formatTimestamp(*t);
 }
 
+nlohmann::json orNull(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+std::optional<double> optionalNumber(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || j.at(key).is_null()) return std::nullopt;
+  return j.at(key).get<double>();
+}
+
 std::optional<double> getTime(const nlohmann::json& j, const char* key) {
   if (!j.contains(key)) return std::nullopt;
   auto t = parseTimestamp(j.at(key).get<std::string>());
@@ -51,15 +58,19 @@ nlohmann::json toJson(const JobStatus& s) {
   nlohmann::json j;
   j["id"] = s.id;
   j["state"] = jobStateName(s.state);
-  if (s.state == JobState::Queued) j["queue_position"] = s.queuePosition;
+  if (s.state == JobState::Queued) {
+    j["queue_position"] = s.queuePosition;
+    j["queue_eta_s"] = orNull(s.queueEtaS);
+  }
   j["image"] = {{"width", s.width}, {"height", s.height}, {"format", imageFormatName(s.format)}};
   const JobProgress& p = s.progress;
   j["progress"] = {{"fraction", p.fraction},       {"samples_done", p.samplesDone}, {"samples_planned", p.samplesPlanned},
                    {"tiles_done", p.tilesDone},    {"tiles_total", p.tilesTotal},   {"rays", p.rays},
-                   {"elapsed_s", p.elapsedS}};
+                   {"elapsed_s", p.elapsedS},      {"eta_s", orNull(p.etaS)},       {"error_estimate", orNull(p.errorEstimate)}};
   if (s.result)
     j["result"] = {{"render_status", s.result->renderStatus}, {"render_seconds", s.result->renderSeconds},
-                   {"rays", s.result->rays}, {"samples", s.result->samples}, {"image_bytes", s.result->imageBytes}};
+                   {"rays", s.result->rays}, {"samples", s.result->samples}, {"image_bytes", s.result->imageBytes},
+                   {"error_estimate", orNull(s.result->errorEstimate)}};
   if (s.error) j["error"] = {{"reason", s.error->reason}, {"message", s.error->message}};
   if (s.storageError) j["storage_error"] = *s.storageError;
   putTime(j, "created_at", s.createdAt);
@@ -89,11 +100,13 @@ JobStatus jobStatusFromJson(const nlohmann::json& j) {
   s.progress.tilesTotal = p.at("tiles_total").get<int64_t>();
   s.progress.rays = p.at("rays").get<uint64_t>();
   s.progress.elapsedS = p.at("elapsed_s").get<double>();
+  s.progress.etaS = optionalNumber(p, "eta_s");  // absent in documents stored by older versions
+  s.progress.errorEstimate = optionalNumber(p, "error_estimate");
   if (j.contains("result")) {
     const auto& r = j.at("result");
     s.result = JobResult{r.at("render_status").get<std::string>(), r.at("render_seconds").get<double>(),
                          r.at("rays").get<uint64_t>(), r.at("samples").get<int64_t>(),
-                         r.at("image_bytes").get<uint64_t>()};
+                         r.at("image_bytes").get<uint64_t>(), optionalNumber(r, "error_estimate")};
   }
   if (j.contains("error"))
     s.error = JobError{j.at("error").at("reason").get<std::string>(), j.at("error").at("message").get<std::string>()};

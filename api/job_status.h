@@ -21,13 +21,17 @@ inline bool isTerminal(JobState s) { return s != JobState::Queued && s != JobSta
 const char* imageFormatName(ImageFormat format);  // "png" | "exr"
 const char* imageMediaType(ImageFormat format);   // "image/png" | "image/x-exr"
 
-// Monotone: samples and tiles only grow; fraction is samplesDone / samplesPlanned (1 when done).
+// Monotone: samples, tiles and fraction only grow. fraction is the share of the way to the end
+// (core/render/render_eta.h): of the samples planned, or for an adaptive render of the samples it is
+// forecast to take, or of the time limit when that ends it first; 1 once succeeded.
 struct JobProgress {
   int64_t samplesDone = 0, samplesPlanned = 0;
   int64_t tilesDone = 0, tilesTotal = 0;
   uint64_t rays = 0;
   double elapsedS = 0;
   double fraction = 0;
+  std::optional<double> etaS;           // seconds left; unknown while queued and until timed
+  std::optional<double> errorEstimate;  // the image's estimated relative RMSE so far, where honest
 };
 
 // Present when the job succeeded.
@@ -37,6 +41,7 @@ struct JobResult {
   uint64_t rays = 0;
   int64_t samples = 0;
   uint64_t imageBytes = 0;
+  std::optional<double> errorEstimate;  // the final image's estimated relative RMSE, where honest
 };
 
 // Present when the job failed or was canceled. reason is one of: "interrupted" (the server stopped
@@ -52,6 +57,7 @@ struct JobStatus {
   std::string id;
   JobState state = JobState::Queued;
   int queuePosition = 0;  // 1 = next to start; 0 when not queued
+  std::optional<double> queueEtaS;  // queued: seconds until a worker is expected to start it
   int width = 0, height = 0;
   ImageFormat format = ImageFormat::Png;
   JobProgress progress;

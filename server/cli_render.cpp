@@ -43,7 +43,7 @@ int render(const Args& args) {
   RenderOptions options;
   if (auto threads = args.integer("--threads", 1, 1024)) options.threads = int(*threads);
   const bool quiet = args.has("--quiet");
-  ProgressBar bar(stderr);
+  ProgressBar bar(stderr, int64_t(desc.image.width) * desc.image.height, desc.render.timeLimitS.value_or(0.0));
   if (!quiet) options.onProgress = [&bar](const RenderProgress& p) { bar.update(p); };
 
   const auto buildStart = std::chrono::steady_clock::now();
@@ -55,10 +55,12 @@ int render(const Args& args) {
   if (!quiet) bar.finish();
   writeImageFile(*out, renderer.film().image(), format, desc.image.exposure, desc.image.tonemap);
   const double mrays = stats.seconds > 0 ? double(stats.rays) / stats.seconds / 1e6 : 0.0;
-  std::fprintf(stderr, "%s: %dx%d, %d spp, build %.3f s, render %.3f s, %.1f M rays, %.1f Mrays/s -> %s\n",
+  char error[48] = "";
+  if (stats.estimatedRelError >= 0) std::snprintf(error, sizeof error, ", error %.2f%%", 100.0 * stats.estimatedRelError);
+  std::fprintf(stderr, "%s: %dx%d, %d spp, build %.3f s, render %.3f s, %.1f M rays, %.1f Mrays/s%s -> %s\n",
                stats.status == RenderStatus::TimeLimit ? "stopped at the time limit" : "rendered",
                desc.image.width, desc.image.height, desc.render.spp, buildS, stats.seconds,
-               double(stats.rays) / 1e6, mrays, out->c_str());
+               double(stats.rays) / 1e6, mrays, error, out->c_str());
   return 0;
 }
 

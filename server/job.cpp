@@ -72,7 +72,12 @@ Job::Job(JobOrigin origin, api::JobStatus finished)
 
 api::JobStatus Job::status() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return status_;
+  api::JobStatus s = status_;
+  if (s.state == JobState::Running && s.progress.etaS) {
+    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastProgress_).count();
+    s.progress.etaS = std::max(0.0, *s.progress.etaS - since);
+  }
+  return s;
 }
 
 JobState Job::state() const {
@@ -85,11 +90,16 @@ bool Job::waitFinished(std::chrono::milliseconds timeout) const {
   return cv_.wait_for(lock, timeout, [&] { return api::isTerminal(status_.state); });
 }
 
-std::optional<SceneDesc> Job::start() {
+std::optional<SceneDesc> Job::start(double serverTimeLimitS) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (status_.state != JobState::Queued || cancel_) return std::nullopt;
   status_.state = JobState::Running;
   status_.startedAt = unixNow();
+  status_.queueEtaS.reset();
+  double limit = scene_->render.timeLimitS.value_or(0.0);
+  if (serverTimeLimitS > 0) limit = limit > 0 ? std::min(limit, serverTimeLimitS) : serverTimeLimitS;
+  eta_.emplace(int64_t(status_.width) * status_.height, limit);
+  lastProgress_ = std::chrono::steady_clock::now();
   std::optional<SceneDesc> scene = std::move(scene_);
   scene_.reset();
   return scene;
@@ -110,7 +120,11 @@ void Job::progress(const RenderProgress& p) {
   q.tilesTotal = p.tilesTotal;
   q.rays = std::max(q.rays, p.rays);
   q.elapsedS = std::max(q.elapsedS, p.elapsedS);
-  q.fraction = std::max(q.fraction, std::min(1.0, double(q.samplesDone) / double(q.samplesPlanned)));
+  const RenderForecast f = eta_->update(p);
+  q.fraction = std::max(q.fraction, f.fraction);
+  q.etaS = f.etaS;
+  if (p.estimatedRelError >= 0) q.errorEstimate = p.estimatedRelError;
+  lastProgress_ = std::chrono::steady_clock::now();
 }
 
 namespace {
@@ -121,7 +135,13 @@ void applyOutcome(api::JobStatus& s, const JobOutcome& o, double at) {
   s.error = o.error;
   s.finishedAt = at;
   s.queuePosition = 0;
-  if (s.state == JobState::Succeeded) s.progress.fraction = 1.0;
+  s.queueEtaS.reset();
+  s.progress.etaS.reset();
+  if (s.state == JobState::Succeeded) {
+    s.progress.fraction = 1.0;
+    s.progress.etaS = 0.0;
+    if (s.result && s.result->errorEstimate) s.progress.errorEstimate = s.result->errorEstimate;
+  }
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "api/job_status.h"
 #include "core/render/film.h"
+#include "core/render/render_eta.h"
 #include "core/render/renderer.h"
 #include "core/scene/scene_desc.h"
 
@@ -50,14 +51,17 @@ class Job {
   const std::string& id() const { return id_; }
   const JobOrigin& origin() const { return origin_; }
   const ImageSettings& imageSettings() const { return imageSettings_; }  // how previews are encoded
-  api::JobStatus status() const;  // snapshot; queuePosition is the queue's to fill
+  // Snapshot; queuePosition and queueEtaS are the queue's to fill. A running job's ETA counts
+  // down from its last progress report to now.
+  api::JobStatus status() const;
   api::JobState state() const;
   // Blocks until the job is finished or `timeout` has passed; true if finished.
   bool waitFinished(std::chrono::milliseconds timeout) const;
 
   // Worker side. start() moves queued -> running and hands over the scene; nullopt when a cancel
-  // came first (the worker then finishes the job as canceled).
-  std::optional<SceneDesc> start();
+  // came first (the worker then finishes the job as canceled). serverTimeLimitS: the server's
+  // --job-time-limit (0: none), which ends the job as surely as the scene's own time_limit_s.
+  std::optional<SceneDesc> start(double serverTimeLimitS = 0);
   void attachFilm(std::shared_ptr<const Film> film);
   void progress(const RenderProgress& p);
   // The status finish(outcome, at) would publish; nullopt when the job has already finished.
@@ -83,6 +87,8 @@ class Job {
   mutable std::condition_variable cv_;  // signalled when the job finishes
   api::JobStatus status_;
   std::optional<SceneDesc> scene_;
+  std::optional<RenderEta> eta_;                             // while running
+  std::chrono::steady_clock::time_point lastProgress_;      // when progress() last ran
   std::shared_ptr<const Film> film_;
   ImageBytes image_;
   std::atomic<bool> cancel_{false};

@@ -38,6 +38,13 @@ int JobQueue::position(const Job& job) const {
   return 0;
 }
 
+std::vector<std::shared_ptr<Job>> JobQueue::ahead(const Job& job) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = std::find_if(waiting_.begin(), waiting_.end(), [&](const auto& j) { return j.get() == &job; });
+  if (it == waiting_.end()) return {};
+  return {waiting_.begin(), it};
+}
+
 int JobQueue::waiting() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return int(waiting_.size());

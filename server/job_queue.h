@@ -27,6 +27,7 @@ class JobQueue {
   Push push(std::shared_ptr<Job> job);
   bool remove(const Job& job);            // true: it was waiting and is now out of the queue
   int position(const Job& job) const;     // 1 = next to start; 0 = not waiting
+  std::vector<std::shared_ptr<Job>> ahead(const Job& job) const;  // the jobs waiting before it, in order
   int waiting() const;
   int running() const;
   // Stop admitting; the waiting jobs are taken out and returned (the caller finishes them).

@@ -51,7 +51,8 @@ JobOutcome runJob(Job& job, SceneDesc scene, const RunSettings& settings,
     o.image = std::make_shared<const std::vector<unsigned char>>(
         encodeImage(renderer->film().image(), image.format, image.exposure, image.tonemap));
     o.result = api::JobResult{stats.status == RenderStatus::TimeLimit ? "time_limit" : "completed", stats.seconds,
-                              stats.rays, stats.samples, uint64_t(o.image->size())};
+                              stats.rays, stats.samples, uint64_t(o.image->size()), std::nullopt};
+    if (stats.estimatedRelError >= 0) o.result->errorEstimate = stats.estimatedRelError;
     return o;
   } catch (const SceneMemoryLimitError& e) {
     return renderError(std::string(e.what()) + ", the server's --max-scene-memory-mb", "memory_limit");

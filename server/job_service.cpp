@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "server/queue_forecast.h"
+
 namespace specula::server {
 
 using api::JobState;
@@ -84,8 +86,38 @@ std::vector<api::JobStatus> JobService::list() const {
 
 api::JobStatus JobService::status(const Job& job) const {
   api::JobStatus s = job.status();
-  if (s.state == JobState::Queued) s.queuePosition = queue_->position(job);
+  if (s.state == JobState::Queued) {
+    s.queuePosition = queue_->position(job);
+    if (s.queuePosition > 0) s.queueEtaS = queueEta(job);
+  }
   return s;
+}
+
+std::optional<double> JobService::queueEta(const Job& job) const {
+  const std::vector<std::shared_ptr<Job>> ahead = queue_->ahead(job);
+  std::vector<api::JobStatus> running;
+  double perSample, overhead;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    perSample = secondsPerSample_;
+    overhead = jobOverheadS_;
+    for (const auto& [id, j] : jobs_)
+      if (j->state() == JobState::Running) running.push_back(j->status());
+  }
+  auto estimate = [perSample](int64_t samples) -> std::optional<double> {
+    if (perSample <= 0) return std::nullopt;
+    return perSample * double(samples);
+  };
+  auto whole = [&](int64_t samples) -> std::optional<double> {
+    const auto s = estimate(samples);
+    return s ? std::optional<double>(*s + overhead) : std::nullopt;
+  };
+  std::vector<std::optional<double>> runningLeft, aheadS;
+  for (const api::JobStatus& r : running)
+    runningLeft.push_back(r.progress.etaS ? r.progress.etaS
+                                          : estimate(r.progress.samplesPlanned - r.progress.samplesDone));
+  for (const auto& j : ahead) aheadS.push_back(whole(j->status().progress.samplesPlanned));
+  return queueStartEta(settings_.workers, runningLeft, aheadS);
 }
 
 bool JobService::cancel(const std::shared_ptr<Job>& job, CancelReason why) {
@@ -149,7 +181,7 @@ Metrics::Gauges JobService::gauges() const {
 }
 
 void JobService::work(const std::shared_ptr<Job>& job) {
-  std::optional<SceneDesc> scene = job->start();
+  std::optional<SceneDesc> scene = job->start(settings_.run.timeLimitS);
   if (!scene) {  // canceled between leaving the queue and starting
     complete(job, canceledOutcome(job->cancelReason()));
     return;
@@ -175,6 +207,14 @@ void JobService::complete(const std::shared_ptr<Job>& job, JobOutcome outcome) {
       if (s->startedAt) {
         const double took = at - *s->startedAt;
         averageJobS_ = averageJobS_ == 0 ? took : 0.8 * averageJobS_ + 0.2 * took;
+        // A job's cost: a fixed part (building the scene, encoding, saving) and its samples.
+        if (s->state == JobState::Succeeded && s->result && s->result->samples > 0) {
+          const double perSample = s->result->renderSeconds / double(s->result->samples);
+          const double fixed = std::max(0.0, took - s->result->renderSeconds);
+          const bool first = secondsPerSample_ == 0;
+          secondsPerSample_ = first ? perSample : 0.7 * secondsPerSample_ + 0.3 * perSample;
+          jobOverheadS_ = first ? fixed : 0.7 * jobOverheadS_ + 0.3 * fixed;
+        }
       }
     }
     try {

@@ -44,7 +44,10 @@ class JobService {
   Submission submit(SceneDesc scene, JobOrigin origin);
   std::shared_ptr<Job> find(const std::string& id) const;
   std::vector<api::JobStatus> list() const;  // oldest first
-  api::JobStatus status(const Job& job) const;  // with the queue position
+  // With the queue position and, for a queued job, when it is expected to start (queue_forecast.h:
+  // the running jobs' ETAs, and for the jobs ahead their planned samples at the cost per sample of
+  // the jobs finished lately, plus their fixed cost).
+  api::JobStatus status(const Job& job) const;
   bool cancel(const std::shared_ptr<Job>& job, CancelReason why);  // false: it had already finished
   void remove(const std::shared_ptr<Job>& job);  // cancel if needed, forget, delete its files
   ImageBytes image(const Job& job) const;  // the finished image (memory or store); null if none
@@ -60,6 +63,7 @@ class JobService {
   void work(const std::shared_ptr<Job>& job);
   void complete(const std::shared_ptr<Job>& job, JobOutcome outcome);
   void forgetLocked(const Job& job);  // under mutex_
+  std::optional<double> queueEta(const Job& job) const;
   void expireLoop();
 
   const ServiceSettings settings_;
@@ -71,6 +75,9 @@ class JobService {
   std::map<std::string, std::string> keys_;  // Idempotency-Key -> job id
   bool accepting_ = true;
   double averageJobS_ = 0;
+  // Of the jobs finished lately (moving averages; 0: none yet): render seconds per sample, and
+  // the seconds of a job that are not rendering.
+  double secondsPerSample_ = 0, jobOverheadS_ = 0;
   std::condition_variable stopCv_;
   bool stopping_ = false;
   std::unique_ptr<JobQueue> queue_;  // last: its workers use everything above

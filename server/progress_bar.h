@@ -1,16 +1,18 @@
 #pragma once
-// A one-line progress bar on stderr: tiles done, elapsed, ETA. Redraws in place on a terminal;
-// elsewhere (logs, CI) prints a line every few seconds.
-#include <chrono>
+// A one-line progress bar on stderr: the fraction of the way done, tiles, elapsed, ETA and, where
+// the sampler gives an honest one, the estimated error (core/render/render_eta.h). Redraws in
+// place on a terminal; elsewhere (logs, CI) prints a line every few seconds.
 #include <cstdio>
 
+#include "core/render/render_eta.h"
 #include "core/render/renderer.h"
 
 namespace specula::cli {
 
 class ProgressBar {
  public:
-  explicit ProgressBar(std::FILE* out);
+  // pixels: of the image (the first pass); timeLimitS: the scene's time limit (0: none).
+  ProgressBar(std::FILE* out, int64_t pixels, double timeLimitS);
   void update(const RenderProgress& p);
   void finish();
 
@@ -19,6 +21,7 @@ class ProgressBar {
   bool tty_;
   bool drawn_ = false;
   double lastDraw_ = -1e9;
+  RenderEta eta_;
 };
 
 }  // namespace specula::cli

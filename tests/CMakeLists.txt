@@ -15,6 +15,8 @@ function(specula_test_folder name folder)
 endfunction()
 
 specula_test_folder(unit_tests unit)
+# Server code with no HTTP in it, unit-tested on its own.
+target_sources(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/queue_forecast.cpp)
 # Its own program: it replaces the global operator new to count allocations.
 specula_test_folder(allocation_tests allocation)
 specula_test_folder(accuracy_tests accuracy)
@@ -38,3 +40,16 @@ target_compile_definitions(server_hostile_tests PRIVATE
 add_dependencies(server_hostile_tests specula)
 add_test(NAME server_hostile_corpus COMMAND server_hostile_tests)
 set_tests_properties(server_hostile_corpus PROPERTIES LABELS server TIMEOUT 300)
+
+# Status promises against the clock (tests/server/timing/): run alone, another test's load would
+# change a render's rate while it is being timed.
+file(GLOB timing_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/timing/*.cpp)
+add_executable(server_timing_tests ${timing_sources} server/server_process.cpp server/api_helpers.cpp)
+target_link_libraries(server_timing_tests PRIVATE specula_api PkgConfig::HTTPLIB GTest::gtest GTest::gtest_main)
+target_include_directories(server_timing_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(server_timing_tests PRIVATE
+  SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SPECULA_BINARY="$<TARGET_FILE:specula>")
+add_dependencies(server_timing_tests specula)
+add_test(NAME server_status_forecast COMMAND server_timing_tests)
+set_tests_properties(server_status_forecast PROPERTIES LABELS server RUN_SERIAL TRUE TIMEOUT 600)

@@ -48,37 +48,71 @@ ImageErrorEstimate estimateImageError(const Film& film) {
   return estimateImageError(e);
 }
 
-size_t markConverged(const FilmMoments& m, int width, int height, double target, uint32_t minSamples,
-                     double darkFraction, std::vector<uint8_t>& active) {
+namespace {
+
+// The luminance below which a pixel is judged by an absolute error: darkFraction x mean L.
+double darkFloor(const FilmMoments& m, double darkFraction) {
   double sumMean = 0;
   for (float v : m.mean) sumMean += v;
-  const double floorL = darkFraction * sumMean / double(std::max<size_t>(1, m.mean.size()));
+  return std::max(darkFraction * sumMean / double(std::max<size_t>(1, m.mean.size())), 1e-12);
+}
+
+// Pixel (x, y)'s estimated relative standard error: the 5x5 average of (A - B)^2 / 4 over the
+// neighbours with 2 samples or more, over max(L, floorL).
+double windowRelError(const FilmMoments& m, int width, int height, int x, int y, double floorL) {
+  double err2 = 0;
+  int k = 0;
+  for (int dy = -kRadius; dy <= kRadius; ++dy)
+    for (int dx = -kRadius; dx <= kRadius; ++dx) {
+      const int xx = x + dx, yy = y + dy;
+      if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+      const size_t j = size_t(yy) * width + xx;
+      if (m.count[j] < 2) continue;
+      err2 += 0.25 * double(m.halfDiff[j]) * double(m.halfDiff[j]);
+      ++k;
+    }
+  return std::sqrt(err2 / std::max(1, k)) / std::max(double(m.mean[size_t(y) * width + x]), floorL);
+}
+
+}  // namespace
+
+size_t markConverged(const FilmMoments& m, int width, int height, double target, uint32_t minSamples,
+                     double darkFraction, std::vector<uint8_t>& active) {
+  const double floorL = darkFloor(m, darkFraction);
   size_t remaining = 0;
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const size_t i = size_t(y) * width + x;
       if (!active[i]) continue;
-      if (m.count[i] < std::max(2u, minSamples)) {
+      if (m.count[i] < std::max(2u, minSamples) || !(windowRelError(m, width, height, x, y, floorL) < target)) {
         ++remaining;
-        continue;
-      }
-      double err2 = 0;
-      int k = 0;
-      for (int dy = -kRadius; dy <= kRadius; ++dy)
-        for (int dx = -kRadius; dx <= kRadius; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
-          const size_t j = size_t(yy) * width + xx;
-          if (m.count[j] < 2) continue;
-          err2 += 0.25 * double(m.halfDiff[j]) * double(m.halfDiff[j]);
-          ++k;
-        }
-      const double rel = std::sqrt(err2 / std::max(1, k)) / std::max(double(m.mean[i]), std::max(floorL, 1e-12));
-      if (rel < target) {
-        active[i] = 0;
       } else {
-        ++remaining;
+        active[i] = 0;
       }
+    }
+  }
+  return remaining;
+}
+
+int64_t forecastRemainingSamples(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
+                                 const std::vector<uint8_t>& active, const std::vector<uint32_t>& passEnds) {
+  const double floorL = darkFloor(m, rule.darkFraction);
+  const uint32_t last = passEnds.empty() ? 0 : passEnds.back();
+  int64_t remaining = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const size_t i = size_t(y) * width + x;
+      if (!active[i]) continue;
+      const uint32_t n = m.count[i];
+      double need = double(last);  // unknown error (fewer than 2 samples): the most it may take
+      if (n >= 2) {
+        const double rel = windowRelError(m, width, height, x, y, floorL);
+        need = std::max(double(rule.minSamples), double(n) * (rel / rule.target) * (rel / rule.target));
+      }
+      // Pixels are judged only at the end of a pass: the first pass end at or after the need.
+      const auto end = std::lower_bound(passEnds.begin(), passEnds.end(), uint32_t(std::min(need, double(last))));
+      const uint32_t stop = end == passEnds.end() ? last : *end;
+      if (stop > n) remaining += stop - n;
     }
   }
   return remaining;

@@ -38,4 +38,19 @@ ImageErrorEstimate estimateImageError(const Film& film);  // the whole film
 size_t markConverged(const FilmMoments& m, int width, int height, double target, uint32_t minSamples,
                      double darkFraction, std::vector<uint8_t>& active);
 
+// The adaptive stopping rule of one render, as markConverged applies it.
+struct AdaptiveRule {
+  double target = 0;
+  uint32_t minSamples = 0;
+  double darkFraction = 0;
+};
+
+// How many more samples the active pixels will take before they converge, from each pixel's
+// estimated error and its decay as 1/sqrt(n): a pixel at relative error e after n samples needs
+// about n (e / target)^2, at least minSamples, and stops at the first pass end (passEnds: the
+// cumulative sample counts at which pixels are judged, ascending, the last being spp) at or after
+// that. A pixel with fewer than 2 samples is assumed to take them all.
+int64_t forecastRemainingSamples(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
+                                 const std::vector<uint8_t>& active, const std::vector<uint32_t>& passEnds);
+
 }  // namespace specula

@@ -72,6 +72,8 @@ Renderer::Renderer(const PreparedScene& scene, RenderOptions options)
   active_.assign(size_t(w) * h, 1);
   tileErrors_.assign(tiles_.size(), ErrorSums{0, 0, 0, false});  // nothing known before a tile is added
   samplesPlanned_ = int64_t(w) * h * scene.settings().spp;
+  samplesExpected_ = samplesPlanned_.load();
+  expectedKnown_ = !scene.settings().targetError;
 }
 
 double Renderer::elapsed() const {
@@ -188,18 +190,45 @@ bool Renderer::estimateAfter(size_t pass) const {
          (options_.onProgress || scene_.settings().targetError || pass + 1 == passes_.size());
 }
 
+namespace {
+
+// Adaptive sampling: a floor of samples before any pixel is judged, and near-black pixels are
+// judged against a tenth of the image's mean luminance.
+AdaptiveRule adaptiveRule(const RenderSettings& rs) {
+  return {*rs.targetError, std::min<uint32_t>(uint32_t(rs.spp), 16u), 0.1};
+}
+
+}  // namespace
+
+int64_t Renderer::forecastRemaining(const FilmMoments& m) const {
+  const AdaptiveRule rule = adaptiveRule(scene_.settings());
+  std::vector<uint32_t> judged;  // the pass ends at which pixels may stop
+  for (const Pass& p : passes_)
+    if (p.first + p.count >= rule.minSamples) judged.push_back(p.first + p.count);
+  return forecastRemainingSamples(m, film_.width(), film_.height(), rule, active_, judged);
+}
+
 bool Renderer::afterPass(size_t pass, uint32_t samplesSoFar) {
   const RenderSettings& rs = scene_.settings();
   if (!honestEstimate()) return true;
   if (estimateAfter(pass)) estimatedRelError_ = currentEstimate();
   if (!rs.targetError) return true;
-  // Adaptive: a floor of samples before any pixel is judged, and near-black pixels are judged
-  // against a tenth of the image's mean luminance.
-  const uint32_t minSamples = std::min<uint32_t>(uint32_t(rs.spp), 16u);
-  if (samplesSoFar < minSamples) return true;
+  const AdaptiveRule rule = adaptiveRule(rs);
+  // Below the floor nothing is judged; a listener still gets a forecast once errors are known.
+  const bool judge = samplesSoFar >= rule.minSamples;
+  if (!judge && !(options_.onProgress && samplesSoFar >= 2)) return true;
   const FilmMoments m = film_.moments();
-  const size_t remaining = markConverged(m, film_.width(), film_.height(), *rs.targetError, minSamples, 0.1, active_);
-  samplesPlanned_ = samplesDone_.load() + int64_t(remaining) * (rs.spp - int64_t(samplesSoFar));
+  size_t remaining = active_.size();
+  if (judge) {
+    remaining = markConverged(m, film_.width(), film_.height(), rule.target, rule.minSamples, rule.darkFraction, active_);
+    samplesPlanned_ = samplesDone_.load() + int64_t(remaining) * (rs.spp - int64_t(samplesSoFar));
+  }
+  if (options_.onProgress) {
+    samplesExpected_ = std::min(samplesPlanned_.load(), samplesDone_.load() + forecastRemaining(m));
+    expectedKnown_ = true;
+  } else {
+    samplesExpected_ = samplesPlanned_.load();
+  }
   return remaining > 0;
 }
 
@@ -222,6 +251,8 @@ void Renderer::report(int64_t samples, uint64_t rays) {
   p.tilesTotal = int64_t(tiles_.size() * passes_.size());
   p.samplesDone = done;
   p.samplesPlanned = samplesPlanned_.load();
+  p.samplesExpected = samplesExpected_.load();
+  p.expectedKnown = expectedKnown_.load();
   p.estimatedRelError = estimatedRelError_.load();
   p.rays = totalRays;
   p.elapsedS = elapsed();

@@ -21,7 +21,14 @@ namespace specula {
 
 struct RenderProgress {
   int64_t tilesDone = 0, tilesTotal = 0;        // tile passes
-  int64_t samplesDone = 0, samplesPlanned = 0;  // pixel samples
+  int64_t samplesDone = 0, samplesPlanned = 0;  // pixel samples; planned: the most the render takes
+  // The samples the render is expected to take in all: samplesPlanned, but for an adaptive render
+  // (render.target_error) the forecast of when its pixels converge (forecastRemainingSamples),
+  // updated after each pass; samplesPlanned until there is one.
+  int64_t samplesExpected = 0;
+  // Whether samplesExpected means anything yet: always for a fixed sample count; for an adaptive
+  // render from its first forecast on (after the second pass).
+  bool expectedKnown = false;
   uint64_t rays = 0;
   double elapsedS = 0;
   double estimatedRelError = -1;  // relative RMSE estimate so far; -1: unknown (see Renderer::honestEstimate)
@@ -83,6 +90,8 @@ class Renderer {
   bool honestEstimate() const {
     return scene_.settings().targetError.has_value() || scene_.settings().sampler == SamplerType::Random;
   }
+  // Adaptive: the samples the active pixels are expected to take still (error_estimate.h).
+  int64_t forecastRemaining(const FilmMoments& m) const;
   bool shouldStop(bool firstPass) const;
   void report(int64_t samples, uint64_t rays);
   double elapsed() const;
@@ -100,6 +109,8 @@ class Renderer {
   std::vector<uint8_t> active_;  // per pixel; changed only between passes
   std::vector<ErrorSums> tileErrors_;  // per tile, as of its last pass (when honestEstimate())
   std::atomic<int64_t> samplesPlanned_{0};
+  std::atomic<int64_t> samplesExpected_{0};
+  std::atomic<bool> expectedKnown_{false};
   std::atomic<double> estimatedRelError_{-1};
   std::mutex progressMutex_;
   std::chrono::steady_clock::time_point start_;

@@ -6,19 +6,14 @@
 #include <cmath>
 
 #include "core/render/renderer.h"
+#include "support/closed_forms.h"
 #include "support/scene_builders.h"
 
 namespace specula {
 namespace {
 
-// Where the camera ray through pixel centre (x, y) meets the plane y = 0 (double precision).
-bool planeHit(const Camera& cam, int x, int y, Vec3& p) {
-  const Ray r = cam.generate(float(x) + 0.5f, float(y) + 0.5f);
-  if (r.d.y >= 0) return false;
-  const double t = -double(r.o.y) / double(r.d.y);
-  p = Vec3(float(r.o.x + t * r.d.x), 0.0f, float(r.o.z + t * r.d.z));
-  return true;
-}
+using test::planeHit;
+using test::polygonIrradiance;
 
 FloatImage renderImage(const SceneDesc& desc, int threads = 2) {
   const PreparedScene scene(desc);
@@ -27,20 +22,6 @@ FloatImage renderImage(const SceneDesc& desc, int threads = 2) {
   Renderer r(scene, opt);
   r.run();
   return r.film().image();
-}
-
-// Lambert: irradiance at x (normal n) from a one-sided polygon of radiance L.
-double polygonIrradiance(const std::vector<Vec3>& verts, Vec3 x, Vec3 n, double L) {
-  double sum = 0;
-  for (size_t i = 0; i < verts.size(); ++i) {
-    const Vec3 a = verts[i] - x, b = verts[(i + 1) % verts.size()] - x;
-    const double ax = a.x, ay = a.y, az = a.z, bx = b.x, by = b.y, bz = b.z;
-    const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
-    const double cl = std::sqrt(cx * cx + cy * cy + cz * cz);
-    const double theta = std::atan2(cl, ax * bx + ay * by + az * bz);
-    sum += theta * (n.x * cx + n.y * cy + n.z * cz) / cl;
-  }
-  return 0.5 * L * std::fabs(sum);
 }
 
 TEST(RadianceTest, DiffusePlaneUnderPointLightMatchesInverseSquareLaw) {
