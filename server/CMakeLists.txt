@@ -9,4 +9,11 @@ set(SPECULA_OPENAPI_FILE ${PROJECT_SOURCE_DIR}/api/openapi.yaml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPECULA_OPENAPI_FILE})
 file(READ ${SPECULA_OPENAPI_FILE} SPECULA_OPENAPI_YAML)
 configure_file(openapi_yaml.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_openapi_yaml.h @ONLY)
+
+# api/scene.schema.json, the JSON Schema of the scene format, is served at GET /v1/scene.schema.json
+# the same way.
+set(SPECULA_SCENE_SCHEMA_FILE ${PROJECT_SOURCE_DIR}/api/scene.schema.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPECULA_SCENE_SCHEMA_FILE})
+file(READ ${SPECULA_SCENE_SCHEMA_FILE} SPECULA_SCENE_SCHEMA_JSON)
+configure_file(scene_schema_json.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_scene_schema_json.h @ONLY)
 target_include_directories(specula PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

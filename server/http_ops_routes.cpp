@@ -1,7 +1,9 @@
-// Operations: liveness, readiness, Prometheus metrics, the OpenAPI document, and an index.
+// Operations: liveness, readiness, Prometheus metrics, the OpenAPI document, the scene JSON Schema,
+// and an index.
 #include "server/http_routes.h"
 #include "server/http_util.h"
-#include "specula_openapi_yaml.h"  // generated from api/openapi.yaml at configure time
+#include "specula_openapi_yaml.h"        // generated from api/openapi.yaml at configure time
+#include "specula_scene_schema_json.h"  // generated from api/scene.schema.json at configure time
 
 namespace specula::server {
 
@@ -15,6 +17,7 @@ std::vector<Route> opsRoutes(RouteContext& ctx) {
                                        {{"jobs", "/v1/jobs"},
                                         {"render", "/v1/render"},
                                         {"openapi", "/v1/openapi.yaml"},
+                                        {"scene_schema", "/v1/scene.schema.json"},
                                         {"metrics", "/metrics"},
                                         {"validate", "/v1/validate"},
                                         {"live", "/livez"},
@@ -42,6 +45,11 @@ std::vector<Route> opsRoutes(RouteContext& ctx) {
   routes.push_back({"GET", "/v1/openapi.yaml", "/v1/openapi.yaml",
                     [](const httplib::Request&, httplib::Response& res) {
                       res.set_content(kSpeculaOpenApiYaml, "application/yaml");
+                    },
+                    true});
+  routes.push_back({"GET", "/v1/scene\\.schema\\.json", "/v1/scene.schema.json",
+                    [](const httplib::Request&, httplib::Response& res) {
+                      res.set_content(kSpeculaSceneSchemaJson, "application/schema+json");
                     },
                     true});
   return routes;

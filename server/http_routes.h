@@ -30,6 +30,7 @@ struct Route {
 
 std::vector<Route> jobRoutes(RouteContext& ctx);     // /v1/jobs...
 std::vector<Route> renderRoutes(RouteContext& ctx);  // POST /v1/render
-std::vector<Route> opsRoutes(RouteContext& ctx);     // /, /healthz, /readyz, /metrics, /v1/openapi.yaml
+std::vector<Route> opsRoutes(RouteContext& ctx);     // /, /healthz, /readyz, /metrics, /v1/openapi.yaml,
+                                                     // /v1/scene.schema.json
 
 }  // namespace specula::server

@@ -36,7 +36,7 @@ TEST(ServerAuth, WithATokenEveryJobRouteNeedsIt) {
   const std::string id = postJob(*c, backgroundScene(8, 8), 202, right)["id"];
   EXPECT_EQ(c->Get("/v1/jobs/" + id, right)->status, 200);
 
-  for (const char* open : {"/healthz", "/readyz", "/metrics", "/v1/openapi.yaml"})
+  for (const char* open : {"/healthz", "/readyz", "/metrics", "/v1/openapi.yaml", "/v1/scene.schema.json"})
     EXPECT_EQ(c->Get(open)->status, 200) << open;
 }
 

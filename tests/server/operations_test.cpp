@@ -137,6 +137,24 @@ TEST(ServerOperations, ServesItsOpenApiDocument) {
     EXPECT_NE(res->body.find(path), std::string::npos) << path;
 }
 
+TEST(ServerOperations, ServesTheSceneJsonSchema) {
+  ServerProcess server;
+  auto c = server.client();
+  const auto res = c->Get("/v1/scene.schema.json");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200);
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/schema+json");
+  std::ifstream in(std::string(SPECULA_SOURCE_DIR) + "/api/scene.schema.json");
+  std::stringstream file;
+  file << in.rdbuf();
+  EXPECT_EQ(res->body, file.str());  // one source: the file in the repository
+  const auto schema = nlohmann::json::parse(res->body);
+  EXPECT_EQ(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
+  EXPECT_EQ(schema["$id"], "https://specula.dev/schemas/scene.schema.json");
+  const auto index = nlohmann::json::parse(c->Get("/")->body);
+  EXPECT_EQ(index["links"]["scene_schema"], "/v1/scene.schema.json");
+}
+
 TEST(ServerOperations, CorsHeadersWhenConfigured) {
   ServerProcess server({{"--cors-origin", "https://app.example"}});
   auto c = server.client();
