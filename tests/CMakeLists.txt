@@ -38,3 +38,18 @@ target_compile_definitions(server_hostile_tests PRIVATE
 add_dependencies(server_hostile_tests specula)
 add_test(NAME server_hostile_corpus COMMAND server_hostile_tests)
 set_tests_properties(server_hostile_corpus PROPERTIES LABELS server TIMEOUT 300)
+
+# The scene JSON Schema (api/scene.schema.json) against the loader: a Python test in a pinned venv
+# (scripts/venv.sh, made by the fixture on first use), with a helper that loads many scenes in one
+# process. See tests/schema/scene_schema_test.py.
+add_executable(scene_validate_batch schema/scene_validate_batch.cpp)
+target_link_libraries(scene_validate_batch PRIVATE specula_api)
+add_dependencies(scene_validate_batch specula)
+add_test(NAME scene_schema_venv COMMAND ${CMAKE_COMMAND} -E env BUILD_DIR=${CMAKE_BINARY_DIR}
+         ${PROJECT_SOURCE_DIR}/scripts/venv.sh)
+set_tests_properties(scene_schema_venv PROPERTIES FIXTURES_SETUP scene_schema_venv LABELS schema TIMEOUT 600)
+add_test(NAME scene_schema COMMAND ${CMAKE_BINARY_DIR}/venv/bin/python
+         ${CMAKE_CURRENT_SOURCE_DIR}/schema/scene_schema_test.py
+         --specula $<TARGET_FILE:specula> --batch $<TARGET_FILE:scene_validate_batch>
+         --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(scene_schema PROPERTIES FIXTURES_REQUIRED scene_schema_venv LABELS schema TIMEOUT 120)
