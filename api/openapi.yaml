@@ -466,7 +466,7 @@ components:
         status: {type: integer}
         detail: {type: string}
         job_id: {type: string, description: for problems about one job}
-        state: {type: string, description: the job's state, for problems about one job}
+        state: {type: string, description: "the job's state, for problems about one job"}
         reason: {type: string, description: "render-failed and scene-too-large: the job's error reason"}
         pointer: {type: string, description: JSON Pointer of the offending value}
         limit: {type: integer, description: the limit that was exceeded}
