@@ -1,4 +1,4 @@
-openapi: 3.0.3
+openapi: 3.1.0
 info:
   title: Specula render server
   version: "1"
@@ -13,9 +13,17 @@ info:
     back as failed with reason "interrupted").
 
     Errors are RFC 9457 problem documents (application/problem+json) whose `type` is one of the
-    URIs listed under components.schemas.Problem. When the server runs with an API token, every
-    /v1 route except this document needs `Authorization: Bearer <token>`; /healthz, /readyz and
-    /metrics never do.
+    URIs listed under components.schemas.Problem. A request naming a method a path does not have
+    is answered 405 with `Allow`.
+
+    Authentication is optional and set by the operator: a server started with an API token
+    (--api-token) needs `Authorization: Bearer <token>` on every /v1 route except this document
+    and the scene schema, and answers 401 without it; a server without one needs nothing. /,
+    /livez, /healthz, /readyz and /metrics never do.
+
+    The scene format is a JSON Schema (2020-12) of its own, served at /v1/scene.schema.json; the
+    request bodies below reference it, with the default limits of `specula serve` on top
+    (components.schemas.Scene).
 
     Requests are framed strictly (RFC 9112): a Content-Length of anything but digits, several
     different Content-Length values, a Transfer-Encoding other than "chunked" or beside a
@@ -28,6 +36,7 @@ servers:
   - url: http://localhost:8080
 security:
   - bearer: []
+  - {}
 tags:
   - name: jobs
   - name: render
@@ -35,6 +44,7 @@ tags:
 paths:
   /v1/jobs:
     post:
+      operationId: submitJob
       tags: [jobs]
       summary: Submit a scene as a render job
       description: |
@@ -59,6 +69,12 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/JobStatus"}
+          links:
+            GetJob: {operationId: getJob, parameters: {id: "$response.body#/id"}}
+            GetJobImage: {operationId: getJobImage, parameters: {id: "$response.body#/id"}}
+            StreamJobEvents: {operationId: streamJobEvents, parameters: {id: "$response.body#/id"}}
+            CancelJob: {operationId: cancelJob, parameters: {id: "$response.body#/id"}}
+            DeleteJob: {operationId: deleteJob, parameters: {id: "$response.body#/id"}}
         "200":
           description: A replay of an earlier request with the same Idempotency-Key.
           headers:
@@ -75,6 +91,7 @@ paths:
         "429": {$ref: "#/components/responses/QueueFull"}
         "503": {$ref: "#/components/responses/ShuttingDown"}
     get:
+      operationId: listJobs
       tags: [jobs]
       summary: List the jobs the server holds, oldest first
       parameters:
@@ -100,6 +117,7 @@ paths:
     parameters:
       - $ref: "#/components/parameters/JobId"
     get:
+      operationId: getJob
       tags: [jobs]
       summary: The status of a job
       responses:
@@ -111,6 +129,7 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
     delete:
+      operationId: deleteJob
       tags: [jobs]
       summary: Forget a job (canceling it first if it has not finished) and delete its image
       responses:
@@ -121,6 +140,7 @@ paths:
     parameters:
       - $ref: "#/components/parameters/JobId"
     post:
+      operationId: cancelJob
       tags: [jobs]
       summary: Cancel a queued or running job
       description: A queued job is canceled at once; a running one stops within one tile of work.
@@ -142,6 +162,7 @@ paths:
         description: With 1, a running job answers with the image rendered so far (a preview).
         schema: {type: string, enum: ["0", "1", "true", "false"]}
     get:
+      operationId: getJobImage
       tags: [jobs]
       summary: The rendered image
       description: |
@@ -165,6 +186,7 @@ paths:
     parameters:
       - $ref: "#/components/parameters/JobId"
     get:
+      operationId: streamJobEvents
       tags: [jobs]
       summary: Server-sent events of the job's status
       description: |
@@ -181,6 +203,7 @@ paths:
         "404": {$ref: "#/components/responses/NotFound"}
   /v1/render:
     post:
+      operationId: renderScene
       tags: [render]
       summary: Render a scene and answer with the image
       description: |
@@ -214,6 +237,7 @@ paths:
         "503": {$ref: "#/components/responses/ShuttingDown"}
   /v1/validate:
     post:
+      operationId: validateScene
       tags: [render]
       summary: Check a scene without rendering it
       description: |
@@ -232,16 +256,50 @@ paths:
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
   /v1/openapi.yaml:
     get:
+      operationId: getOpenApiDocument
       tags: [operations]
       summary: This document
       security: []
       responses:
         "200":
-          description: OpenAPI 3.0 YAML.
+          description: This OpenAPI 3.1 document, as YAML.
           content:
-            application/yaml: {schema: {type: string}}
+            application/yaml: {schema: {type: object}}
+  /v1/scene.schema.json:
+    get:
+      operationId: getSceneSchema
+      tags: [operations]
+      summary: The JSON Schema (2020-12) of the scene format
+      description: |
+        api/scene.schema.json: every key, type, range, enum and default of docs/scene-format.md;
+        the rules that span several values (names that must exist, non-parallel edges, ...) only
+        the loader checks. Editors can validate and complete scenes with it (docs/scene-format.md).
+      security: []
+      responses:
+        "200":
+          description: The schema.
+          content:
+            application/schema+json: {schema: {type: object}}
+  /:
+    get:
+      operationId: getIndex
+      tags: [operations]
+      summary: The links to everything else
+      security: []
+      responses:
+        "200":
+          description: The server's name and links.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [name, links]
+                properties:
+                  name: {type: string, const: specula}
+                  links: {type: object, additionalProperties: {type: string}}
   /livez:
     get:
+      operationId: getLiveness
       tags: [operations]
       summary: Liveness (the process answers); /healthz answers the same
       security: []
@@ -253,6 +311,7 @@ paths:
               schema: {type: object, properties: {status: {type: string, enum: [ok]}}}
   /healthz:
     get:
+      operationId: getHealth
       tags: [operations]
       summary: Liveness (the process answers)
       security: []
@@ -264,6 +323,7 @@ paths:
               schema: {type: object, properties: {status: {type: string, enum: [ok]}}}
   /readyz:
     get:
+      operationId: getReadiness
       tags: [operations]
       summary: Readiness (accepting jobs); 503 while draining after SIGTERM
       security: []
@@ -276,6 +336,7 @@ paths:
         "503": {$ref: "#/components/responses/ShuttingDown"}
   /metrics:
     get:
+      operationId: getMetrics
       tags: [operations]
       summary: Prometheus metrics
       description: |
@@ -362,10 +423,25 @@ components:
           schema: {$ref: "#/components/schemas/Problem"}
   schemas:
     Scene:
-      type: object
-      description: A scene document, version 1, as specified in docs/scene-format.md.
-      required: [image, camera, objects]
-      additionalProperties: true
+      description: |
+        A scene document, version 1 (docs/scene-format.md, schema scene.schema.json), within the
+        default limits of `specula serve`: at most 4096 x 4096 pixels (--max-pixels), 4096 samples
+        per pixel (--max-spp) and a max_depth of 32 (--max-depth). A server started with other limits
+        answers 413 image-too-large or 400 invalid-scene beyond its own.
+      allOf:
+        - $ref: "scene.schema.json"
+        - type: object
+          properties:
+            image:
+              type: object
+              properties:
+                width: {maximum: 4096}
+                height: {maximum: 4096}
+            render:
+              type: object
+              properties:
+                spp: {maximum: 4096}
+                max_depth: {maximum: 32}
     JobState:
       type: string
       enum: [queued, running, succeeded, failed, canceled]
@@ -376,6 +452,13 @@ components:
         id: {type: string, pattern: "^[0-9a-f]{32}$", description: 128 random bits}
         state: {$ref: "#/components/schemas/JobState"}
         queue_position: {type: integer, minimum: 1, description: "only when queued; 1 = next to start"}
+        queue_eta_s:
+          type: [number, "null"]
+          minimum: 0
+          description: >-
+            Only when queued: seconds until a worker is expected to start the job, from the running
+            jobs' ETAs and, for the jobs ahead, their planned samples at the cost per sample of the
+            jobs finished lately. null until the server has finished a job to measure with.
         image:
           type: object
           required: [width, height, format]
@@ -385,8 +468,13 @@ components:
             format: {type: string, enum: [png, exr]}
         progress:
           type: object
-          description: Never decreases. fraction = samples_done / samples_planned (1 once succeeded).
-          required: [fraction, samples_done, samples_planned, tiles_done, tiles_total, rays, elapsed_s]
+          description: >-
+            Never decreases. fraction is the share of the way to the end: samples_done of the samples
+            planned, or for a job with render.target_error of the samples it is forecast to take (from
+            each pixel's estimated error and its 1/sqrt(n) decay, updated after each pass), or of the
+            time limit when that ends the job first. It is below 1 until the render stops, and 1 once
+            succeeded.
+          required: [fraction, samples_done, samples_planned, tiles_done, tiles_total, rays, elapsed_s, eta_s, error_estimate]
           properties:
             fraction: {type: number, minimum: 0, maximum: 1}
             samples_done: {type: integer}
@@ -395,6 +483,22 @@ components:
             tiles_total: {type: integer}
             rays: {type: integer}
             elapsed_s: {type: number}
+            eta_s:
+              type: [number, "null"]
+              minimum: 0
+              description: >-
+                Seconds left, from the rate of the work done in the last half of the elapsed time;
+                null while queued and until 2% of the work or half a second has been timed (for a
+                target_error job, until its first forecast). 0 once succeeded.
+            error_estimate:
+              type: [number, "null"]
+              minimum: 0
+              description: >-
+                The image's estimated relative RMSE so far (root mean squared luminance error over
+                mean luminance), from the difference of two independent halves of each pixel's
+                samples. Present for the random sampler and for every job with target_error; null
+                for stratified and sobol without a target (their halves are not independent, an
+                estimate would be wrong) and before two samples per pixel.
         result:
           type: object
           description: Present once succeeded.
@@ -407,6 +511,10 @@ components:
             rays: {type: integer}
             samples: {type: integer}
             image_bytes: {type: integer}
+            error_estimate:
+              type: [number, "null"]
+              minimum: 0
+              description: The final image's estimated relative RMSE (as progress.error_estimate).
         error:
           type: object
           description: Present once failed or canceled.
