@@ -1,6 +1,7 @@
 #include "api/problem.h"
 
 #include "api/json_reader.h"
+#include "api/problem_types.h"
 
 namespace specula::api {
 
@@ -32,11 +33,13 @@ nlohmann::json Problem::toJson() const {
 namespace problems {
 namespace {
 
-Problem make(int status, const char* slug, const char* title, std::string detail) {
+// Status and title come from the catalogue (api/problem_types.h).
+Problem make(const char* slug, std::string detail) {
+  const ProblemType& type = problemType(slug);
   Problem p;
-  p.status = status;
-  p.slug = slug;
-  p.title = title;
+  p.status = type.status;
+  p.slug = type.slug;
+  p.title = type.title;
   p.detail = std::move(detail);
   return p;
 }
@@ -58,62 +61,58 @@ Problem forJob(Problem p, const std::string& jobId, const std::string& state) {
 }  // namespace
 
 Problem invalidJson(const SceneError& error) {
-  return withIssues(make(400, "invalid-json", "Request body is not valid JSON", formatIssues(error.issues())), error);
+  return withIssues(make("invalid-json", formatIssues(error.issues())), error);
 }
 
 Problem invalidScene(const SceneError& error) {
   const size_t n = error.issues().size();
-  return withIssues(make(400, "invalid-scene", "Scene document is invalid",
-                         std::to_string(n) + (n == 1 ? " error: " : " errors, the first: ") +
+  return withIssues(make("invalid-scene", std::to_string(n) + (n == 1 ? " error: " : " errors, the first: ") +
                              formatIssues({error.issues().front()})),
                     error);
 }
 
 Problem invalidParameter(const std::string& detail) {
-  return make(400, "invalid-parameter", "Invalid request parameter", detail);
+  return make("invalid-parameter", detail);
 }
 
 Problem unauthorized() {
-  return make(401, "unauthorized", "Missing or wrong bearer token",
-              "send the header \"Authorization: Bearer <token>\" with the server's API token");
+  return make("unauthorized", "send the header \"Authorization: Bearer <token>\" with the server's API token");
 }
 
-Problem notFound(const std::string& detail) { return make(404, "not-found", "Not found", detail); }
+Problem notFound(const std::string& detail) { return make("not-found", detail); }
 
 Problem methodNotAllowed(const std::string& method, const std::string& allow) {
-  Problem p = make(405, "method-not-allowed", "Method not allowed", method + " is not allowed here; allowed: " + allow);
+  if (allow.empty()) return make("method-not-allowed", method + " is not allowed here");
+  Problem p = make("method-not-allowed", method + " is not allowed here; allowed: " + allow);
   p.extensions["allow"] = allow;
   return p;
 }
 
 Problem notAcceptable(const std::string& detail) {
-  return make(406, "not-acceptable", "No acceptable representation", detail);
+  return make("not-acceptable", detail);
 }
 
 Problem imageNotReady(const std::string& jobId, const std::string& state) {
-  return forJob(make(409, "image-not-ready", "Image not ready",
-                     "the job is " + state + "; poll its status, or ask for ?partial=1 while it is running"),
+  return forJob(make("image-not-ready", "the job is " + state + "; poll its status, or ask for ?partial=1 while it is running"),
                 jobId, state);
 }
 
 Problem noImage(const std::string& jobId, const std::string& state) {
-  return forJob(make(409, "no-image", "Job has no image", "the job " + state + " without an image"), jobId, state);
+  return forJob(make("no-image", "the job " + state + " without an image"), jobId, state);
 }
 
 Problem jobFinished(const std::string& jobId, const std::string& state) {
-  return forJob(make(409, "job-finished", "Job already finished", "the job has already " + state), jobId, state);
+  return forJob(make("job-finished", "the job has already " + state), jobId, state);
 }
 
 Problem payloadTooLarge(unsigned long long limitBytes) {
-  Problem p = make(413, "payload-too-large", "Request body too large",
-                   "the body exceeds the limit of " + std::to_string(limitBytes) + " bytes");
+  Problem p = make("payload-too-large", "the body exceeds the limit of " + std::to_string(limitBytes) + " bytes");
   p.extensions["limit"] = limitBytes;
   return p;
 }
 
 Problem imageTooLarge(long long pixels, long long limit) {
-  Problem p = make(413, "image-too-large", "Image too large",
-                   "width x height = " + std::to_string(pixels) + " pixels, over the limit of " +
+  Problem p = make("image-too-large", "width x height = " + std::to_string(pixels) + " pixels, over the limit of " +
                        std::to_string(limit));
   p.extensions["pointer"] = "/image";
   p.extensions["limit"] = limit;
@@ -121,13 +120,11 @@ Problem imageTooLarge(long long pixels, long long limit) {
 }
 
 Problem unsupportedMediaType(const std::string& got) {
-  return make(415, "unsupported-media-type", "Unsupported media type",
-              "the body must be application/json, got " + (got.empty() ? std::string("no Content-Type") : got));
+  return make("unsupported-media-type", "the body must be application/json, got " + (got.empty() ? std::string("no Content-Type") : got));
 }
 
 Problem headersTooLarge(size_t maxFields, size_t maxBytes) {
-  Problem p = make(431, "headers-too-large", "Request header fields too large",
-                   "a request may have at most " + std::to_string(maxFields) + " header fields of " +
+  Problem p = make("headers-too-large", "a request may have at most " + std::to_string(maxFields) + " header fields of " +
                        std::to_string(maxBytes) + " bytes in all");
   p.extensions["max_fields"] = maxFields;
   p.extensions["max_bytes"] = maxBytes;
@@ -135,40 +132,56 @@ Problem headersTooLarge(size_t maxFields, size_t maxBytes) {
 }
 
 Problem uriTooLong() {
-  return make(414, "uri-too-long", "Request target too long", "the request line is longer than 8192 bytes");
+  return make("uri-too-long", "the request line is longer than 8192 bytes");
+}
+
+Problem rangeNotSatisfiable() {
+  return make("range-not-satisfiable", "the Range header is malformed or asks for no part of the representation");
 }
 
 Problem idempotencyKeyReused(const std::string& jobId) {
-  return forJob(make(422, "idempotency-key-reused", "Idempotency key reused",
-                     "this Idempotency-Key was already used for a different request body"),
+  return forJob(make("idempotency-key-reused", "this Idempotency-Key was already used for a different request body"),
                 jobId, "");
 }
 
 Problem queueFull(int retryAfterS) {
-  Problem p = make(429, "queue-full", "Job queue is full", "too many jobs are queued or running; retry later");
+  Problem p = make("queue-full", "too many jobs are queued or running; retry later");
   p.retryAfterS = retryAfterS;
   return p;
 }
 
 Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message) {
   // A scene over the server's build-memory limit is the request's size, not a server fault.
-  Problem p = reason == "memory_limit" ? forJob(make(413, "scene-too-large", "Scene too large to build", message), jobId, "")
-                                       : forJob(make(500, "render-failed", "Render failed", message), jobId, "");
+  Problem p = reason == "memory_limit" ? forJob(make("scene-too-large", message), jobId, "")
+                                       : forJob(make("render-failed", message), jobId, "");
   p.extensions["reason"] = reason;
   return p;
 }
 
-Problem internalError(const std::string& detail) { return make(500, "internal", "Internal server error", detail); }
+Problem internalError(const std::string& detail) { return make("internal", detail); }
 
 Problem shuttingDown() {
-  Problem p = make(503, "shutting-down", "Server is shutting down", "the server accepts no new jobs; retry later");
+  Problem p = make("shutting-down", "the server accepts no new jobs; retry later");
   p.retryAfterS = 5;
   return p;
 }
 
 Problem storageUnavailable(const std::string& detail) {
-  Problem p = make(503, "storage-unavailable", "Job storage is unavailable", "the job could not be recorded: " + detail);
+  Problem p = make("storage-unavailable", "the job could not be recorded: " + detail);
   p.retryAfterS = 30;
+  return p;
+}
+
+Problem serviceUnavailable() {
+  Problem p = make("service-unavailable", "the server cannot answer this request now; retry later");
+  p.retryAfterS = 5;
+  return p;
+}
+
+Problem otherError(int status) {
+  Problem p = status >= 500 ? make("internal", "HTTP error " + std::to_string(status))
+                            : make("bad-request", "HTTP error " + std::to_string(status));
+  p.status = status;
   return p;
 }
 

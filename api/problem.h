@@ -1,7 +1,7 @@
 #pragma once
 // RFC 9457 problem details: every error the HTTP API answers is one of these, served as
-// application/problem+json. The catalogue below is the single list of problem types; each type is
-// a stable URI (kProblemTypeBase + slug) documented in api/openapi.yaml.
+// application/problem+json. The factories below make them; api/problem_types.h is the single list
+// of problem types, each a stable URI (kProblemTypeBase + slug) documented in api/openapi.yaml.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -33,7 +33,7 @@ Problem invalidScene(const SceneError& error);
 Problem invalidParameter(const std::string& detail);            // 400: a query parameter or header
 Problem unauthorized();                                         // 401
 Problem notFound(const std::string& detail);                    // 404
-Problem methodNotAllowed(const std::string& method, const std::string& allow);  // 405
+Problem methodNotAllowed(const std::string& method, const std::string& allow);  // 405; allow "": unknown
 Problem notAcceptable(const std::string& detail);               // 406
 Problem imageNotReady(const std::string& jobId, const std::string& state);     // 409: queued / running
 Problem noImage(const std::string& jobId, const std::string& state);           // 409: failed / canceled
@@ -43,6 +43,7 @@ Problem imageTooLarge(long long pixels, long long limit);       // 413: width x 
 Problem unsupportedMediaType(const std::string& got);           // 415
 Problem headersTooLarge(size_t maxFields, size_t maxBytes);     // 431
 Problem uriTooLong();                                           // 414
+Problem rangeNotSatisfiable();                                  // 416: a Range header httplib cannot parse
 Problem idempotencyKeyReused(const std::string& jobId);         // 422
 Problem queueFull(int retryAfterS);                             // 429
 // 500 render-failed; 413 scene-too-large when the reason is memory_limit (--max-scene-memory-mb).
@@ -50,6 +51,10 @@ Problem renderFailed(const std::string& jobId, const std::string& reason, const 
 Problem internalError(const std::string& detail);               // 500
 Problem shuttingDown();                                         // 503
 Problem storageUnavailable(const std::string& detail);          // 503: the job cannot be recorded in --data-dir
+Problem serviceUnavailable();                                   // 503: answered by httplib, not by a route
+// Any other status an HTTP layer answers by itself: bad-request (4xx) or internal (5xx), with
+// `status` the given one.
+Problem otherError(int status);
 
 }  // namespace problems
 }  // namespace specula::api

@@ -10,3 +10,21 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPECULA_OPENAPI
 file(READ ${SPECULA_OPENAPI_FILE} SPECULA_OPENAPI_YAML)
 configure_file(openapi_yaml.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_openapi_yaml.h @ONLY)
 target_include_directories(specula PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# specula_build_info in /metrics: the version above and the commit, read at configure time
+# (-DSPECULA_COMMIT=... names it where there is no .git, e.g. a Docker build context).
+if(NOT SPECULA_COMMIT)
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                    OUTPUT_VARIABLE SPECULA_COMMIT RESULT_VARIABLE _specula_git_rc
+                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(NOT _specula_git_rc EQUAL 0)
+      set(SPECULA_COMMIT "")
+    endif()
+  endif()
+  if(NOT SPECULA_COMMIT)
+    set(SPECULA_COMMIT unknown)
+  endif()
+endif()
+configure_file(build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_build_info.h @ONLY)

@@ -1,14 +1,20 @@
 #include "server/http_server.h"
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <regex>
 #include <set>
+#include <string>
+#include <string_view>
 
 #include "server/access_log.h"
 #include "server/http_util.h"
+#include "server/log_line.h"
 #include "server/peer_socket.h"
 #include "server/request_framing.h"
+#include "server/request_id.h"
+#include "server/request_timer.h"
 
 namespace specula::server {
 namespace {
@@ -23,12 +29,34 @@ struct RouteMatcher {
   std::vector<std::pair<std::regex, const Route*>> patterns;  // one per distinct pattern
   std::vector<Route> routes;
 
-  const Route* find(const std::string& path) const {
+  // The route whose pattern matches `path`; `id`, if given, gets the {id} the path names.
+  const Route* find(const std::string& path, std::string* id = nullptr) const {
+    std::smatch m;
     for (const auto& [re, route] : patterns)
-      if (std::regex_match(path, re)) return route;
+      if (std::regex_match(path, m, re)) {
+        if (id && route->label.find("{id}") != std::string::npos && m.size() > 1) *id = m[1];
+        return route;
+      }
     return nullptr;
   }
 };
+
+// A client may send any token as its method: the metrics name the standard ones, the rest "other".
+std::string methodLabel(const std::string& method) {
+  for (const char* m : {"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS"})
+    if (method == m) return method;
+  return "other";
+}
+
+// The job a request concerns: the one it created (POST /v1/render names it in X-Specula-Job-Id,
+// POST /v1/jobs in Location), else the {id} of its path; empty for none.
+std::string jobIdOf(const httplib::Response& res, std::string pathId) {
+  if (res.has_header("X-Specula-Job-Id")) return res.get_header_value("X-Specula-Job-Id");
+  constexpr std::string_view kJobs = "/v1/jobs/";
+  const std::string location = res.get_header_value("Location");
+  if (location.compare(0, kJobs.size(), kJobs) == 0) return location.substr(kJobs.size());
+  return pathId;
+}
 
 // httplib 0.11 reads the body of a POST without Content-Length until the peer closes, so
 // `curl -X POST .../cancel` would wait out the read timeout and get 400; and it applies no size
@@ -88,22 +116,23 @@ void setCorsHeaders(httplib::Response& res, const std::string& origin) {
   if (origin != "*") res.set_header("Vary", "Origin");
   res.set_header("Access-Control-Expose-Headers",
                  "Location, Retry-After, Content-Location, Idempotent-Replayed, X-Specula-Job-Id, "
-                 "X-Specula-Render-Status, X-Specula-Render-Seconds, X-Specula-Partial, X-Specula-Progress");
+                 "X-Specula-Render-Status, X-Specula-Render-Seconds, X-Specula-Partial, X-Specula-Progress, "
+                 "X-Request-Id");
 }
 
+// httplib's own answers (no route, or a request it could not read) get a type of the catalogue.
 api::Problem problemForBareError(const httplib::Request& req, int status, const cli::ServeConfig& config) {
   switch (status) {
+    case 400: return problems::invalidParameter("the request is malformed");
     case 404: return problems::notFound("no route for " + req.method + " " + req.path);
+    case 405: return problems::methodNotAllowed(req.method, "");
     case 413: return problems::payloadTooLarge(config.maxBodyBytes);
     case 414: return problems::uriTooLong();
-    case 400: return problems::invalidParameter("the request is malformed");
-    default: {
-      api::Problem p;
-      p.status = status;
-      p.slug = "http-" + std::to_string(status);
-      p.title = "HTTP error " + std::to_string(status);
-      return p;
-    }
+    case 416: return problems::rangeNotSatisfiable();
+    case 431: return problems::headersTooLarge(kMaxHeaderFields, kMaxHeaderBytes);
+    case 500: return problems::internalError("the request could not be answered");
+    case 503: return problems::serviceUnavailable();
+    default: return problems::otherError(status);
   }
 }
 
@@ -123,6 +152,7 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
 
   svr.set_pre_routing_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
     markRequestStart();
+    assignRequestId(req, res);
     tCloseAfterResponse = false;  // should a response before this one have gone unlogged
     if (auto problem = framingProblem(req, config.maxBodyBytes)) {
       // The body, if any, cannot be told from a next request: the connection ends after the answer.
@@ -149,13 +179,14 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
     return httplib::Server::HandlerResponse::Unhandled;
   });
   svr.set_error_handler([&config](const httplib::Request& req, httplib::Response& res) {
+    assignRequestId(req, res);  // httplib's own 400, 414 and 416 come before the pre-routing handler
     if (res.body.empty() && !res.content_length_) {
       http::sendProblem(res, problemForBareError(req, res.status, config));
       // httplib's own 400 and 414: a request it could not parse or read; the stream is lost.
       if (res.status == 400 || res.status == 414) tCloseAfterResponse = true;
     }
   });
-  svr.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+  svr.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "unknown error";
     try {
       std::rethrow_exception(ep);
@@ -163,13 +194,26 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
       what = e.what();
     } catch (...) {
     }
+    writeLog("internal error", {{"request_id", assignRequestId(req, res)}, {"path", req.path}, {"error", what}});
     http::sendProblem(res, problems::internalError(what));
   });
   svr.set_logger([matcher, &ctx](const httplib::Request& req, const httplib::Response& res) {
-    const Route* route = matcher->find(req.path);
-    const std::string label = route ? route->label : "unmatched";
-    ctx.metrics.countRequest(label, res.status);
-    logAccess(req, res, label);
+    std::string pathId;
+    const Route* route = matcher->find(req.path, &pathId);
+    AccessRecord r;
+    r.time = std::chrono::system_clock::now();
+    r.requestId = res.get_header_value(kRequestIdHeader);
+    r.method = req.method;
+    r.path = req.path;
+    r.route = route ? route->label : "unmatched";
+    r.status = res.status;
+    r.bytes = res.body.empty() ? res.content_length_ : res.body.size();
+    const double seconds = takeRequestSeconds();
+    r.ms = seconds * 1000;
+    r.remote = req.remote_addr;
+    r.jobId = jobIdOf(res, pathId);
+    ctx.metrics.countRequest(r.route, methodLabel(r.method), r.status, seconds);
+    logAccess(r);
     // The logger runs after the response is written (a closed read side would stop httplib from
     // writing it): the keep-alive loop now reads end-of-stream and closes the connection.
     if (tCloseAfterResponse) PeerWatch(req).stopReading();

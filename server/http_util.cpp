@@ -62,7 +62,10 @@ void sendProblem(httplib::Response& res, const api::Problem& problem) {
   if (problem.status == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"specula\"");
   if (problem.status == 405 && problem.extensions.contains("allow"))
     res.set_header("Allow", problem.extensions["allow"].get<std::string>());
-  res.set_content(problem.toJson().dump() + "\n", api::kProblemMediaType);
+  nlohmann::json body = problem.toJson();
+  // The request's id (server/request_id.h), so that a client's report points at its log line.
+  if (res.has_header("X-Request-Id")) body["request_id"] = res.get_header_value("X-Request-Id");
+  res.set_content(body.dump() + "\n", api::kProblemMediaType);
 }
 
 void sendImage(httplib::Response& res, const std::vector<unsigned char>& bytes, ImageFormat format) {

@@ -17,6 +17,7 @@
 namespace specula::server::http {
 
 void sendJson(httplib::Response& res, int status, const nlohmann::json& body);
+// The document gets a member `request_id`: the X-Request-Id already set on `res`.
 void sendProblem(httplib::Response& res, const api::Problem& problem);
 void sendImage(httplib::Response& res, const std::vector<unsigned char>& bytes, ImageFormat format);
 

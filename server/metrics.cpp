@@ -1,7 +1,12 @@
 #include "server/metrics.h"
 
 #include <cstdio>
+#include <optional>
 #include <sstream>
+
+#include "core/embree/embree_version.h"
+#include "server/process_stats.h"
+#include "specula_build_info.h"  // generated at configure time
 
 namespace specula::server {
 namespace {
@@ -26,17 +31,53 @@ void header(std::ostringstream& o, const char* name, const char* type, const cha
   o << "# HELP " << name << ' ' << help << "\n# TYPE " << name << ' ' << type << '\n';
 }
 
+std::string label(const char* name, const std::string& value) { return std::string(name) + "=\"" + escapeLabel(value) + '"'; }
+
+// The standard names of Prometheus's client libraries (process collector).
+void writeProcess(std::ostringstream& o) {
+  const std::optional<ProcessStats> p = readProcessStats();
+  if (!p) return;
+  header(o, "process_cpu_seconds_total", "counter", "Total user and system CPU time spent in seconds.");
+  o << "process_cpu_seconds_total " << p->cpuSeconds << '\n';
+  header(o, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.");
+  o << "process_resident_memory_bytes " << p->residentBytes << '\n';
+  header(o, "process_virtual_memory_bytes", "gauge", "Virtual memory size in bytes.");
+  o << "process_virtual_memory_bytes " << p->virtualBytes << '\n';
+  header(o, "process_open_fds", "gauge", "Number of open file descriptors.");
+  o << "process_open_fds " << p->openFds << '\n';
+  header(o, "process_max_fds", "gauge", "Maximum number of open file descriptors.");
+  o << "process_max_fds " << p->maxFds << '\n';
+  header(o, "process_start_time_seconds", "gauge", "Start time of the process since unix epoch in seconds.");
+  o << "process_start_time_seconds " << p->startTimeSeconds << '\n';
+}
+
 }  // namespace
 
-void Metrics::countRequest(const std::string& route, int status) {
+const std::vector<double>& Metrics::requestBuckets() {
+  static const std::vector<double> kBuckets = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1,
+                                               0.25,   0.5,   1,      2.5,   5,    10,    30,   60};
+  return kBuckets;
+}
+
+const std::vector<double>& Metrics::renderBuckets() {
+  static const std::vector<double> kBuckets = {0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1,   2.5,  5,
+                                               10,   30,    60,   120, 300,  600, 1800, 3600};
+  return kBuckets;
+}
+
+void Metrics::countRequest(const std::string& route, const std::string& method, int status, double seconds) {
   std::lock_guard<std::mutex> lock(mutex_);
-  ++requests_[{route, status}];
+  ++requests_[{route, method, status}];
+  auto it = requestSeconds_.find({route, method});
+  if (it == requestSeconds_.end()) it = requestSeconds_.emplace(std::make_pair(route, method), Histogram(requestBuckets())).first;
+  it->second.observe(seconds);
 }
 
 void Metrics::addRender(const RenderStats& stats) {
   std::lock_guard<std::mutex> lock(mutex_);
   renderSeconds_ += stats.seconds;
   rays_ += stats.rays;
+  renderDurations_.observe(stats.seconds);
 }
 
 void Metrics::countStorageError() {
@@ -77,10 +118,20 @@ std::string Metrics::exposition(const Gauges& g) const {
   o << "specula_rays_traced_total " << rays_ << '\n';
   header(o, "specula_storage_errors_total", "counter", "Writes to --data-dir that failed (job kept in memory).");
   o << "specula_storage_errors_total " << storageErrors_ << '\n';
-  header(o, "specula_http_requests_total", "counter", "HTTP requests answered, by route pattern and status.");
+  header(o, "specula_render_duration_seconds", "histogram", "Wall seconds per finished render.");
+  renderDurations_.write(o, "specula_render_duration_seconds", "");
+  header(o, "specula_http_requests_total", "counter", "HTTP requests answered, by route pattern, method and status.");
   for (const auto& [key, n] : requests_)
-    o << "specula_http_requests_total{route=\"" << escapeLabel(key.first) << "\",status=\"" << key.second << "\"} " << n
-      << '\n';
+    o << "specula_http_requests_total{" << label("route", std::get<0>(key)) << ',' << label("method", std::get<1>(key))
+      << ",status=\"" << std::get<2>(key) << "\"} " << n << '\n';
+  header(o, "specula_http_request_duration_seconds", "histogram",
+         "Seconds from routing a request to writing its response, by route pattern and method.");
+  for (const auto& [key, h] : requestSeconds_)
+    h.write(o, "specula_http_request_duration_seconds", label("route", key.first) + ',' + label("method", key.second));
+  header(o, "specula_build_info", "gauge", "The version, commit and Embree version of this build; always 1.");
+  o << "specula_build_info{" << label("version", kSpeculaVersion) << ',' << label("commit", kSpeculaCommit) << ','
+    << label("embree_version", embreeVersion()) << "} 1\n";
+  writeProcess(o);
   return o.str();
 }
 

@@ -1,14 +1,18 @@
 #pragma once
-// Counters for GET /metrics in the Prometheus text format (version 0.0.4). Gauges that describe
-// the present (jobs by state, queue depth) are read from the job service at scrape time.
+// Counters and histograms for GET /metrics in the Prometheus text format (version 0.0.4). Gauges
+// that describe the present (jobs by state, queue depth) are read from the job service at scrape
+// time, the process_* ones from /proc (server/process_stats.h).
 #include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
+#include <tuple>
 #include <utility>
+#include <vector>
 
 #include "api/job_status.h"
 #include "core/render/renderer.h"
+#include "server/histogram.h"
 
 namespace specula::server {
 
@@ -21,15 +25,21 @@ class Metrics {
     int workers = 0;
   };
 
-  void countRequest(const std::string& route, int status);  // route: the pattern, e.g. /v1/jobs/{id}
-  void addRender(const RenderStats& stats);
+  // route: the pattern, e.g. /v1/jobs/{id}; seconds: from routing to the response written.
+  void countRequest(const std::string& route, const std::string& method, int status, double seconds);
+  void addRender(const RenderStats& stats);  // one finished render
   void countFinished(api::JobState state);
   void countStorageError();  // a write to --data-dir failed
   std::string exposition(const Gauges& gauges) const;
 
+  static const std::vector<double>& requestBuckets();  // seconds, 0.5 ms .. 60 s
+  static const std::vector<double>& renderBuckets();   // seconds, 10 ms .. 1 h
+
  private:
   mutable std::mutex mutex_;
-  std::map<std::pair<std::string, int>, uint64_t> requests_;
+  std::map<std::tuple<std::string, std::string, int>, uint64_t> requests_;  // route, method, status
+  std::map<std::pair<std::string, std::string>, Histogram> requestSeconds_;  // route, method
+  Histogram renderDurations_{renderBuckets()};
   std::map<api::JobState, uint64_t> finished_;
   double renderSeconds_ = 0;
   uint64_t rays_ = 0;

@@ -15,6 +15,7 @@
 #include "server/commands.h"
 #include "server/http_server.h"
 #include "server/job_service.h"
+#include "server/log_line.h"
 #include "server/serve_config.h"
 
 namespace specula::cli {
@@ -64,17 +65,17 @@ int runServe(int argc, char** argv) {
   if (port == 0) port = svr.bind_to_any_port(config.host);
   else if (!svr.bind_to_port(config.host, port)) port = -1;
   if (port <= 0) {
-    std::fprintf(stderr, "specula serve: cannot listen on %s:%d\n", config.host.c_str(), config.port);
+    server::writeLog("cannot listen on " + config.host + ":" + std::to_string(config.port));
     return 1;
   }
-  std::fprintf(stderr, "specula serve: listening on http://%s:%d (%s)\n", config.host.c_str(), port,
-               describeConfig(config).c_str());
+  // From here on stderr is the server's log: JSON lines (server/log_line.h).
+  server::writeLog("listening on http://" + config.host + ":" + std::to_string(port),
+                   {{"host", config.host}, {"port", port}, {"config", describeConfig(config)}});
   std::thread http([&svr] { svr.listen_after_bind(); });
 
   int sig = 0;
   sigwait(&stopSignals, &sig);
-  std::fprintf(stderr, "specula serve: %s: refusing new jobs, running ones have %g s to finish\n", strsignal(sig),
-               config.graceS);
+  server::writeLog("draining: refusing new jobs", {{"signal", strsignal(sig)}, {"grace_s", config.graceS}});
   jobs->shutdown(config.graceS, [&stopSignals] {
     const timespec now{0, 0};
     return sigtimedwait(&stopSignals, nullptr, &now) > 0;  // a second signal: stop waiting
@@ -82,7 +83,7 @@ int runServe(int argc, char** argv) {
   svr.stop();
   http.join();
   jobs.reset();
-  std::fprintf(stderr, "specula serve: stopped\n");
+  server::writeLog("stopped");
   return 0;
 }
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
+#include <set>
 #include <regex>
 #include <sstream>
 
@@ -67,7 +69,8 @@ TEST(ServerOperations, MetricsCountJobsRaysAndRequestsByRoute) {
   c->Get("/v1/jobs/" + id);
   c->Get("/v1/jobs/0123456789abcdef0123456789abcdef");
   // A request is counted right after its response is sent, so the scrape may come first: poll.
-  const std::string counted404 = "specula_http_requests_total{route=\"/v1/jobs/{id}\",status=\"404\"} 1\n";
+  const std::string counted404 =
+      "specula_http_requests_total{route=\"/v1/jobs/{id}\",method=\"GET\",status=\"404\"} 1\n";
   std::string m;
   for (const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
        m.find(counted404) == std::string::npos && std::chrono::steady_clock::now() < deadline;) {
@@ -79,7 +82,9 @@ TEST(ServerOperations, MetricsCountJobsRaysAndRequestsByRoute) {
   EXPECT_NE(m.find("specula_jobs{state=\"succeeded\"} 1\n"), std::string::npos) << m;
   EXPECT_NE(m.find("specula_jobs{state=\"running\"} 0\n"), std::string::npos) << m;
   EXPECT_NE(m.find("specula_queue_depth 0\n"), std::string::npos) << m;
-  EXPECT_NE(m.find("specula_http_requests_total{route=\"/v1/jobs\",status=\"202\"} 1\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("specula_http_requests_total{route=\"/v1/jobs\",method=\"POST\",status=\"202\"} 1\n"),
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find(counted404), std::string::npos) << m;
   std::smatch rays;
   ASSERT_TRUE(std::regex_search(m, rays, std::regex("specula_rays_traced_total (\\d+)"))) << m;
@@ -87,17 +92,57 @@ TEST(ServerOperations, MetricsCountJobsRaysAndRequestsByRoute) {
   EXPECT_NE(m.find("# TYPE specula_render_seconds_total counter"), std::string::npos);
 }
 
-TEST(ServerOperations, AccessLogHasOneStructuredLinePerRequest) {
+TEST(ServerOperations, AccessLogHasOneJsonLinePerRequest) {
   ServerProcess server;
   auto c = server.client();
-  c->Get("/v1/jobs/0123456789abcdef0123456789abcdef");
-  c->Get("/healthz");
-  server.stop();
-  const std::string log = server.log();
-  EXPECT_TRUE(std::regex_search(log, std::regex("access method=GET path=/v1/jobs/0123456789abcdef0123456789abcdef "
-                                                "route=/v1/jobs/\\{id\\} status=404 bytes=\\d+ ms=[0-9.]+")))
-      << log;
-  EXPECT_TRUE(std::regex_search(log, std::regex("access method=GET path=/healthz route=/healthz status=200"))) << log;
+  const auto missing = c->Get("/v1/jobs/0123456789abcdef0123456789abcdef", {{"X-Request-Id", "log-404"}});
+  ASSERT_TRUE(missing);
+  c->Get("/healthz", {{"X-Request-Id", "log-healthz"}});
+  const auto created = c->Post("/v1/jobs", {{"X-Request-Id", "log-post"}}, backgroundScene(8, 8), "application/json");
+  ASSERT_TRUE(created);
+  ASSERT_EQ(created->status, 202) << created->body;
+  const std::string jobId = json::parse(created->body)["id"];
+  const auto rendered =
+      c->Post("/v1/render", {{"X-Request-Id", "log-render"}}, backgroundScene(8, 8), "application/json");
+  ASSERT_TRUE(rendered);
+  ASSERT_EQ(rendered->status, 200);
+  ASSERT_EQ(server.stop(), 0);
+
+  std::map<std::string, json> byId;  // request_id -> its access line
+  std::istringstream lines(server.log());
+  for (std::string line; std::getline(lines, line);) {
+    const json j = json::parse(line, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << "not a JSON line: " << line;
+    ASSERT_TRUE(j.contains("ts") && j.contains("msg")) << line;
+    EXPECT_TRUE(std::regex_match(j["ts"].get<std::string>(),
+                                 std::regex(R"(20\d\d-[01]\d-[0-3]\dT[0-2]\d:[0-5]\d:[0-6]\d\.\d{3}Z)")))
+        << line;
+    if (j["msg"] == "access") byId[j.value("request_id", "")] = j;
+  }
+  ASSERT_EQ(byId.count("log-404"), 1u) << server.log();
+  const json& a = byId["log-404"];
+  EXPECT_EQ(a["method"], "GET");
+  EXPECT_EQ(a["path"], "/v1/jobs/0123456789abcdef0123456789abcdef");
+  EXPECT_EQ(a["route"], "/v1/jobs/{id}");
+  EXPECT_EQ(a["status"], 404);
+  EXPECT_EQ(a["bytes"], missing->body.size());
+  EXPECT_TRUE(a["ms"].is_number() && a["ms"].get<double>() >= 0) << a;
+  EXPECT_EQ(a["remote"], "127.0.0.1");
+  EXPECT_EQ(a["job_id"], "0123456789abcdef0123456789abcdef");  // the {id} of the path
+  std::set<std::string> keys;
+  for (const auto& item : a.items()) keys.insert(item.key());
+  EXPECT_EQ(keys, (std::set<std::string>{"ts", "msg", "request_id", "method", "path", "route", "status", "bytes", "ms",
+                                         "remote", "job_id"}));
+
+  ASSERT_EQ(byId.count("log-healthz"), 1u);
+  EXPECT_EQ(byId["log-healthz"]["status"], 200);
+  EXPECT_EQ(byId["log-healthz"]["route"], "/healthz");
+  EXPECT_FALSE(byId["log-healthz"].contains("job_id"));
+  ASSERT_EQ(byId.count("log-post"), 1u);
+  EXPECT_EQ(byId["log-post"]["job_id"], jobId);  // the job it created (Location)
+  ASSERT_EQ(byId.count("log-render"), 1u);
+  EXPECT_EQ(byId["log-render"]["job_id"], rendered->get_header_value("X-Specula-Job-Id"));
+  EXPECT_EQ(byId["log-render"]["bytes"], rendered->body.size());
 }
 
 TEST(ServerOperations, LivezAndValidate) {

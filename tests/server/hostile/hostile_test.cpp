@@ -172,7 +172,7 @@ TEST_P(AfterCorpus, ServerStayedHealthyAndLegitimateJobsWereUnaffected) {
   for (const json& j : jobs) EXPECT_EQ(j.value("state", ""), "succeeded") << j.dump();
   // No request was answered with a 5xx, nor did the server crash.
   const std::string log = env.server().log();
-  EXPECT_EQ(log.find(" status=5"), std::string::npos) << log.substr(0, 4000);
+  EXPECT_EQ(log.find("\"status\":5"), std::string::npos) << log.substr(0, 4000);
   std::map<std::string, int> tally;
   for (const HostileCase& hc : allCases()) tally[hc.category]++;
   for (const auto& [category, n] : tally) std::printf("[ corpus   ] %-20s %d cases\n", category.c_str(), n);
