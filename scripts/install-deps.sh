@@ -7,6 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates curl
   libembree-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcpp-httplib-dev
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev
+  prometheus  # promtool, for the /metrics lint test (tests/server/metrics_promtool_test.cpp)
 )
 
 missing=()
