@@ -15,6 +15,10 @@ function(specula_test_folder name folder)
 endfunction()
 
 specula_test_folder(unit_tests unit)
+# Server pieces that know no HTTP (the /metrics histogram, /proc, the log lines), tested directly.
+target_sources(unit_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/server/histogram.cpp ${PROJECT_SOURCE_DIR}/server/process_stats.cpp
+  ${PROJECT_SOURCE_DIR}/server/log_line.cpp ${PROJECT_SOURCE_DIR}/server/access_log.cpp)
 # Its own program: it replaces the global operator new to count allocations.
 specula_test_folder(allocation_tests allocation)
 specula_test_folder(accuracy_tests accuracy)
