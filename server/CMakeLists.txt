@@ -21,6 +21,13 @@ if(NOT SPECULA_COMMIT)
                     OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
     if(NOT _specula_git_rc EQUAL 0)
       set(SPECULA_COMMIT "")
+    else()
+      # A commit or checkout appends to logs/HEAD: configure again, so the commit stays current.
+      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --absolute-git-dir WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                      OUTPUT_VARIABLE _specula_git_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      if(EXISTS "${_specula_git_dir}/logs/HEAD")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_specula_git_dir}/logs/HEAD")
+      endif()
     endif()
   endif()
   if(NOT SPECULA_COMMIT)

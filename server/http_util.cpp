@@ -6,6 +6,7 @@
 
 #include "api/job_status.h"
 #include "api/scene_loader.h"
+#include "server/request_id.h"
 
 namespace specula::server::http {
 namespace {
@@ -64,7 +65,7 @@ void sendProblem(httplib::Response& res, const api::Problem& problem) {
     res.set_header("Allow", problem.extensions["allow"].get<std::string>());
   nlohmann::json body = problem.toJson();
   // The request's id (server/request_id.h), so that a client's report points at its log line.
-  if (res.has_header("X-Request-Id")) body["request_id"] = res.get_header_value("X-Request-Id");
+  if (res.has_header(kRequestIdHeader)) body["request_id"] = res.get_header_value(kRequestIdHeader);
   res.set_content(body.dump() + "\n", api::kProblemMediaType);
 }
 
