@@ -7,7 +7,8 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates curl
   libembree-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcpp-httplib-dev
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev
-  python3 python3-venv
+  python3 python3-venv  # the pinned test venv (scripts/venv.sh)
+  prometheus  # promtool, for the /metrics lint test (tests/server/metrics_promtool_test.cpp)
 )
 
 missing=()

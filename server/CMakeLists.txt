@@ -17,3 +17,28 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPECULA_SCENE_S
 file(READ ${SPECULA_SCENE_SCHEMA_FILE} SPECULA_SCENE_SCHEMA_JSON)
 configure_file(scene_schema_json.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_scene_schema_json.h @ONLY)
 target_include_directories(specula PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# specula_build_info in /metrics: the version above and the commit, read at configure time
+# (-DSPECULA_COMMIT=... names it where there is no .git, e.g. a Docker build context).
+if(NOT SPECULA_COMMIT)
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                    OUTPUT_VARIABLE SPECULA_COMMIT RESULT_VARIABLE _specula_git_rc
+                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(NOT _specula_git_rc EQUAL 0)
+      set(SPECULA_COMMIT "")
+    else()
+      # A commit or checkout appends to logs/HEAD: configure again, so the commit stays current.
+      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --absolute-git-dir WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                      OUTPUT_VARIABLE _specula_git_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      if(EXISTS "${_specula_git_dir}/logs/HEAD")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_specula_git_dir}/logs/HEAD")
+      endif()
+    endif()
+  endif()
+  if(NOT SPECULA_COMMIT)
+    set(SPECULA_COMMIT unknown)
+  endif()
+endif()
+configure_file(build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_build_info.h @ONLY)
