@@ -116,7 +116,9 @@ std::optional<uint64_t> readSeed(const JsonNode& node) {
   if (v.is_number_integer()) return uint64_t(v.get<int64_t>());
   if (v.is_number_float()) {
     const double d = v.get<double>();
-    if (std::isfinite(d) && d == std::floor(d) && d >= -9.2233720368547758e18 && d < 1.8446744073709552e19)
+    // A literal beyond the 64-bit range parses as a double: -2^63 - 1 rounds to -2^63, so a
+    // double at -2^63 or 2^64 may stand for an integer out of range and is refused.
+    if (std::isfinite(d) && d == std::floor(d) && d > -9.2233720368547758e18 && d < 1.8446744073709552e19)
       return d < 0 ? uint64_t(int64_t(d)) : uint64_t(d);
   }
   node.expected("an integer (64-bit, signed or unsigned)");

@@ -43,6 +43,8 @@ tags:
   - name: operations
 paths:
   /v1/jobs:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     post:
       operationId: submitJob
       tags: [jobs]
@@ -55,7 +57,10 @@ paths:
         - name: Idempotency-Key
           in: header
           required: false
-          schema: {type: string, minLength: 1, maxLength: 255}
+          description: >-
+            1 to 255 visible ASCII characters. An empty value is the same as none (the server's HTTP
+            layer drops empty header fields).
+          schema: {type: string, pattern: "^[!-~]{0,255}$"}
       requestBody:
         required: true
         content:
@@ -115,6 +120,7 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
   /v1/jobs/{id}:
     parameters:
+      - $ref: "#/components/parameters/RequestId"
       - $ref: "#/components/parameters/JobId"
     get:
       operationId: getJob
@@ -138,6 +144,7 @@ paths:
         "404": {$ref: "#/components/responses/NotFound"}
   /v1/jobs/{id}/cancel:
     parameters:
+      - $ref: "#/components/parameters/RequestId"
       - $ref: "#/components/parameters/JobId"
     post:
       operationId: cancelJob
@@ -155,12 +162,15 @@ paths:
         "409": {$ref: "#/components/responses/Conflict"}
   /v1/jobs/{id}/image:
     parameters:
+      - $ref: "#/components/parameters/RequestId"
       - $ref: "#/components/parameters/JobId"
       - name: partial
         in: query
         required: false
-        description: With 1, a running job answers with the image rendered so far (a preview).
-        schema: {type: string, enum: ["0", "1", "true", "false"]}
+        description: >-
+          With 1 or true (any case, or the bare flag `?partial`), a running job answers with the
+          image rendered so far (a preview); 0 or false is the default.
+        schema: {type: string, pattern: "^(|0|1|[Tt][Rr][Uu][Ee]|[Ff][Aa][Ll][Ss][Ee])$"}
     get:
       operationId: getJobImage
       tags: [jobs]
@@ -184,6 +194,7 @@ paths:
         "409": {$ref: "#/components/responses/Conflict"}
   /v1/jobs/{id}/events:
     parameters:
+      - $ref: "#/components/parameters/RequestId"
       - $ref: "#/components/parameters/JobId"
     get:
       operationId: streamJobEvents
@@ -198,10 +209,22 @@ paths:
           description: The event stream.
           content:
             text/event-stream:
-              schema: {type: string}
+              schema:
+                description: One server-sent event (each is validated as parsed from the stream).
+                type: object
+                required: [event, data]
+                properties:
+                  event: {type: string, enum: [status, done]}
+                  id: {type: string, pattern: "^[0-9]+$"}
+                  data:
+                    type: string
+                    contentMediaType: application/json
+                    contentSchema: {$ref: "#/components/schemas/JobStatus"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
   /v1/render:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     post:
       operationId: renderScene
       tags: [render]
@@ -236,6 +259,8 @@ paths:
         "500": {$ref: "#/components/responses/Problem"}
         "503": {$ref: "#/components/responses/ShuttingDown"}
   /v1/validate:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     post:
       operationId: validateScene
       tags: [render]
@@ -255,6 +280,8 @@ paths:
         "413": {$ref: "#/components/responses/TooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
   /v1/openapi.yaml:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     get:
       operationId: getOpenApiDocument
       tags: [operations]
@@ -266,6 +293,8 @@ paths:
           content:
             application/yaml: {schema: {type: object}}
   /v1/scene.schema.json:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     get:
       operationId: getSceneSchema
       tags: [operations]
@@ -281,6 +310,8 @@ paths:
           content:
             application/schema+json: {schema: {type: object}}
   /:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     get:
       operationId: getIndex
       tags: [operations]
@@ -298,6 +329,8 @@ paths:
                   name: {type: string, const: specula}
                   links: {type: object, additionalProperties: {type: string}}
   /livez:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     get:
       operationId: getLiveness
       tags: [operations]
@@ -310,6 +343,8 @@ paths:
             application/json:
               schema: {type: object, properties: {status: {type: string, enum: [ok]}}}
   /healthz:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     get:
       operationId: getHealth
       tags: [operations]
@@ -322,6 +357,8 @@ paths:
             application/json:
               schema: {type: object, properties: {status: {type: string, enum: [ok]}}}
   /readyz:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     get:
       operationId: getReadiness
       tags: [operations]
@@ -335,14 +372,21 @@ paths:
               schema: {type: object, properties: {status: {type: string, enum: [ready]}}}
         "503": {$ref: "#/components/responses/ShuttingDown"}
   /metrics:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
     get:
       operationId: getMetrics
       tags: [operations]
       summary: Prometheus metrics
       description: |
-        specula_jobs{state}, specula_queue_depth, specula_jobs_running, specula_workers (gauges);
+        Gauges: specula_jobs{state}, specula_queue_depth, specula_jobs_running, specula_workers,
+        specula_build_info{version,commit,embree_version} (always 1). Counters:
         specula_jobs_finished_total{state}, specula_render_seconds_total, specula_rays_traced_total,
-        specula_http_requests_total{route,status} (counters; route is the pattern, e.g. /v1/jobs/{id}).
+        specula_storage_errors_total, specula_http_requests_total{route,method,status} (route is the
+        pattern, e.g. /v1/jobs/{id}). Histograms (seconds): specula_http_request_duration_seconds{route,method}
+        and specula_render_duration_seconds. The process: process_cpu_seconds_total,
+        process_resident_memory_bytes, process_virtual_memory_bytes, process_open_fds,
+        process_max_fds, process_start_time_seconds.
       security: []
       responses:
         "200":
@@ -355,12 +399,24 @@ components:
       type: http
       scheme: bearer
   parameters:
+    RequestId:
+      name: X-Request-Id
+      in: header
+      required: false
+      description: >-
+        Names the request in the access log and in problem documents; echoed in the response.
+        Without one (or with one that is not 1 to 128 visible ASCII characters) the server makes
+        one (32 hex digits).
+      schema: {type: string}
     JobId:
       name: id
       in: path
       required: true
       schema: {type: string, pattern: "^[0-9a-f]{32}$"}
   headers:
+    RequestId:
+      description: The request's id (given by the client or made by the server); every response has it.
+      schema: {type: string, minLength: 1, maxLength: 128}
     Location:
       description: /v1/jobs/{id}
       schema: {type: string}
@@ -370,44 +426,60 @@ components:
   responses:
     Problem:
       description: A problem document.
+      headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     BadScene:
-      description: invalid-json or invalid-scene, with every error's JSON Pointer.
+      description: >-
+        invalid-json or invalid-scene, with every error's JSON Pointer in `errors`; or
+        invalid-parameter (a malformed header, e.g. Idempotency-Key).
+      headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
       content:
         application/problem+json:
-          schema: {$ref: "#/components/schemas/SceneProblem"}
+          schema: {$ref: "#/components/schemas/Problem"}
     Unauthorized:
       description: unauthorized (missing or wrong bearer token).
       headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
         WWW-Authenticate: {schema: {type: string}}
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     NotFound:
       description: not-found.
+      headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     Conflict:
       description: image-not-ready (queued or running), no-image (failed or canceled) or job-finished.
+      headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     TooLarge:
       description: payload-too-large (body over --max-body-bytes), image-too-large (pixels over --max-pixels) or, from POST /v1/render, scene-too-large (its build needs more than --max-scene-memory-mb).
+      headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     UnsupportedMediaType:
       description: unsupported-media-type (the body must be application/json).
+      headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     QueueFull:
       description: queue-full.
       headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
         Retry-After: {$ref: "#/components/headers/RetryAfter"}
       content:
         application/problem+json:
@@ -417,6 +489,7 @@ components:
         shutting-down (the server is draining after SIGTERM) or storage-unavailable (with --data-dir,
         the job could not be recorded on disk: disk full, a file size limit, an I/O error).
       headers:
+        X-Request-Id: {$ref: "#/components/headers/RequestId"}
         Retry-After: {$ref: "#/components/headers/RetryAfter"}
       content:
         application/problem+json:
@@ -541,7 +614,9 @@ components:
             events: {type: string}
     Problem:
       type: object
-      description: RFC 9457 problem details.
+      description: >-
+        RFC 9457 problem details. invalid-json and invalid-scene always carry `errors` (every
+        offending value with its JSON Pointer) and `pointer` (the first one's).
       required: [type, title, status]
       properties:
         type:
@@ -551,6 +626,7 @@ components:
             - https://specula.dev/problems/invalid-json
             - https://specula.dev/problems/invalid-scene
             - https://specula.dev/problems/invalid-parameter
+            - https://specula.dev/problems/bad-request
             - https://specula.dev/problems/unauthorized
             - https://specula.dev/problems/not-found
             - https://specula.dev/problems/method-not-allowed
@@ -561,34 +637,39 @@ components:
             - https://specula.dev/problems/payload-too-large
             - https://specula.dev/problems/image-too-large
             - https://specula.dev/problems/scene-too-large
-            - https://specula.dev/problems/unsupported-media-type
             - https://specula.dev/problems/uri-too-long
-            - https://specula.dev/problems/headers-too-large
+            - https://specula.dev/problems/unsupported-media-type
+            - https://specula.dev/problems/range-not-satisfiable
             - https://specula.dev/problems/idempotency-key-reused
             - https://specula.dev/problems/queue-full
+            - https://specula.dev/problems/headers-too-large
             - https://specula.dev/problems/render-failed
             - https://specula.dev/problems/internal
             - https://specula.dev/problems/shutting-down
             - https://specula.dev/problems/storage-unavailable
+            - https://specula.dev/problems/service-unavailable
         title: {type: string}
-        status: {type: integer}
+        status: {type: integer, minimum: 400, maximum: 599}
         detail: {type: string}
+        request_id: {type: string, description: "the request's X-Request-Id, as in the access log"}
         job_id: {type: string, description: for problems about one job}
         state: {type: string, description: "the job's state, for problems about one job"}
         reason: {type: string, description: "render-failed and scene-too-large: the job's error reason"}
         pointer: {type: string, description: JSON Pointer of the offending value}
         limit: {type: integer, description: the limit that was exceeded}
-    SceneProblem:
-      allOf:
-        - $ref: "#/components/schemas/Problem"
-        - type: object
-          required: [errors, pointer]
-          properties:
-            errors:
-              type: array
-              items:
-                type: object
-                required: [pointer, message]
-                properties:
-                  pointer: {type: string, description: "RFC 6901 JSON Pointer; empty for the whole document"}
-                  message: {type: string}
+        allow: {type: string, description: "method-not-allowed: the path's methods, as in Allow"}
+        errors:
+          type: array
+          items:
+            type: object
+            required: [pointer, message]
+            properties:
+              pointer: {type: string, description: "RFC 6901 JSON Pointer; empty for the whole document"}
+              message: {type: string}
+      if:
+        required: [type]
+        properties:
+          type:
+            enum: [https://specula.dev/problems/invalid-json, https://specula.dev/problems/invalid-scene]
+      then:
+        required: [errors, pointer]

@@ -1,4 +1,6 @@
 // /v1/jobs: submit, list, status, cancel, delete, image (final or partial), events.
+#include <algorithm>
+
 #include "core/image/image_io.h"
 #include "server/http_routes.h"
 #include "server/http_util.h"
@@ -28,8 +30,9 @@ void submit(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
   JobOrigin origin;
   if (req.has_header("Idempotency-Key")) {
     const std::string key = req.get_header_value("Idempotency-Key");
-    if (key.empty() || key.size() > kMaxIdempotencyKey)
-      return http::sendProblem(res, problems::invalidParameter("Idempotency-Key must be 1 to 255 characters"));
+    const bool visible = std::all_of(key.begin(), key.end(), [](char c) { return c > ' ' && c < 0x7f; });
+    if (key.empty() || key.size() > kMaxIdempotencyKey || !visible)
+      return http::sendProblem(res, problems::invalidParameter("Idempotency-Key must be 1 to 255 visible ASCII characters"));
     origin.idempotencyKey = key;
   }
   auto parsed = http::readSceneRequest(req, ctx.config);

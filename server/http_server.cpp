@@ -1,5 +1,6 @@
 #include "server/http_server.h"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -28,6 +29,7 @@ thread_local bool tCloseAfterResponse = false;
 struct RouteMatcher {
   std::vector<std::pair<std::regex, const Route*>> patterns;  // one per distinct pattern
   std::vector<Route> routes;
+  std::map<std::string, std::string> allow;  // pattern -> its methods, as an Allow header
 
   // The route whose pattern matches `path`; `id`, if given, gets the {id} the path names.
   const Route* find(const std::string& path, std::string* id = nullptr) const {
@@ -92,13 +94,36 @@ void addHandler(httplib::Server& svr, const std::string& method, const std::stri
   else if (method == "DELETE") svr.Delete(pattern, withDeclaredBody(std::move(handler), bodyLimit));
 }
 
+// The methods httplib dispatches to handlers (HEAD goes to GET's).
+const std::set<std::string> kRoutedMethods = {"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE"};
+
+// The Allow header of a path pattern: its methods, and HEAD where it has GET.
+std::string allowHeader(const std::vector<Route>& routes, const std::string& pattern) {
+  std::set<std::string> methods;
+  for (const Route& r : routes)
+    if (r.pattern == pattern) methods.insert(r.method);
+  if (methods.count("GET")) methods.insert("HEAD");
+  std::string allow;
+  for (const std::string& m : methods) allow += (allow.empty() ? "" : ", ") + m;
+  return allow;
+}
+
+bool allows(const std::string& allowHeader, const std::string& method) {
+  size_t at = 0;
+  while (at <= allowHeader.size()) {
+    const size_t end = std::min(allowHeader.find(", ", at), allowHeader.size());
+    if (allowHeader.compare(at, end - at, method) == 0) return true;
+    at = end + 2;
+  }
+  return false;
+}
+
 // httplib answers 404 for a known path with the wrong method; RFC 9110 wants 405 with Allow.
 void addMethodFallbacks(httplib::Server& svr, const std::vector<Route>& routes, size_t bodyLimit) {
   std::map<std::string, std::set<std::string>> allowed;
   for (const Route& r : routes) allowed[r.pattern].insert(r.method);
   for (const auto& [pattern, methods] : allowed) {
-    std::string allow;
-    for (const std::string& m : methods) allow += (allow.empty() ? "" : ", ") + m;
+    const std::string allow = allowHeader(routes, pattern);
     for (const char* m : {"GET", "POST", "PUT", "PATCH", "DELETE"}) {
       if (methods.count(m)) continue;
       addHandler(
@@ -149,11 +174,23 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
     if (seen.insert(r.pattern).second) matcher->patterns.emplace_back(std::regex(r.pattern), &r);
   }
   addMethodFallbacks(svr, matcher->routes, config.maxBodyBytes);
+  for (const auto& [re, route] : matcher->patterns) matcher->allow[route->pattern] = allowHeader(matcher->routes, route->pattern);
 
   svr.set_pre_routing_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
     markRequestStart();
     assignRequestId(req, res);
     tCloseAfterResponse = false;  // should a response before this one have gone unlogged
+    const Route* route = matcher->find(req.path);
+    // A method the path does not have is a 405 before anything about the request's framing (a GET
+    // with a body on a POST-only path): its body is not read, so nothing can follow it.
+    if (route && req.method != "OPTIONS" && !allows(matcher->allow.at(route->pattern), req.method)) {
+      http::sendProblem(res, problems::methodNotAllowed(req.method, matcher->allow.at(route->pattern)));
+      if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
+        res.set_header("Connection", "close");
+        tCloseAfterResponse = true;
+      }
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (auto problem = framingProblem(req, config.maxBodyBytes)) {
       // The body, if any, cannot be told from a next request: the connection ends after the answer.
       http::sendProblem(res, *problem);
@@ -171,15 +208,34 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
         return httplib::Server::HandlerResponse::Handled;
       }
     }
-    const Route* route = matcher->find(req.path);
+    // OPTIONS outside a CORS preflight: 405 with Allow on a known path, as for the others.
+    if (route && !kRoutedMethods.count(req.method)) {
+      http::sendProblem(res, problems::methodNotAllowed(req.method, matcher->allow.at(route->pattern)));
+      if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
+        res.set_header("Connection", "close");  // its body is not read: nothing can follow it
+        tCloseAfterResponse = true;
+      }
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (!config.apiToken.empty() && !(route && route->open) && !http::bearerMatches(req, config.apiToken)) {
       http::sendProblem(res, problems::unauthorized());
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
-  svr.set_error_handler([&config](const httplib::Request& req, httplib::Response& res) {
+  svr.set_error_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
     assignRequestId(req, res);  // httplib's own 400, 414 and 416 come before the pre-routing handler
+    // A method httplib does not know (QUERY, ...) fails its request-line parse with 400 before any
+    // handler runs; on a known path it is a 405 like any other method the path does not have.
+    if (res.status == 400 && res.body.empty() && !req.method.empty() && !kRoutedMethods.count(req.method) &&
+        req.method.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ") == std::string::npos) {
+      const std::string path = req.path.empty() ? req.target.substr(0, req.target.find('?')) : req.path;
+      if (const Route* route = matcher->find(path)) {
+        http::sendProblem(res, problems::methodNotAllowed(req.method, matcher->allow.at(route->pattern)));
+        tCloseAfterResponse = true;  // its header lines were never read
+        return;
+      }
+    }
     if (res.body.empty() && !res.content_length_) {
       http::sendProblem(res, problemForBareError(req, res.status, config));
       // httplib's own 400 and 414: a request it could not parse or read; the stream is lost.

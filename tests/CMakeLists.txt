@@ -72,3 +72,12 @@ add_test(NAME scene_schema COMMAND ${CMAKE_BINARY_DIR}/venv/bin/python
          --specula $<TARGET_FILE:specula> --batch $<TARGET_FILE:scene_validate_batch>
          --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(scene_schema PROPERTIES FIXTURES_REQUIRED scene_schema_venv LABELS schema TIMEOUT 120)
+
+# The API as standard tools read it (tests/contract/): openapi-spec-validator and schemathesis with
+# all phases, against a real server with and without a token, from the same pinned venv. Alone:
+# it drives the server as hard as it can.
+add_test(NAME api_contract COMMAND ${CMAKE_BINARY_DIR}/venv/bin/python
+         ${CMAKE_CURRENT_SOURCE_DIR}/contract/contract_test.py
+         --specula $<TARGET_FILE:specula> --source ${PROJECT_SOURCE_DIR} --venv ${CMAKE_BINARY_DIR}/venv)
+set_tests_properties(api_contract PROPERTIES FIXTURES_REQUIRED scene_schema_venv LABELS contract RUN_SERIAL TRUE
+                     TIMEOUT 600)
