@@ -25,7 +25,7 @@ WORKDIR /src
 
 # The dependency layer depends on the install list alone, so editing the sources keeps it cached.
 COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN ./scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN SPECULA_DEPS=build ./scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 
 COPY . .
 

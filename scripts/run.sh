@@ -5,7 +5,7 @@
 #        localhost:8080/v1/render -o soft.png
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install-deps.sh
+SPECULA_DEPS=build ./scripts/install-deps.sh
 ./scripts/build.sh
 export SPECULA_ASSETS_DIR=${SPECULA_ASSETS_DIR:-$(pwd)/scenes}
 export SPECULA_DATA_DIR=${SPECULA_DATA_DIR:-$(pwd)/out/data}

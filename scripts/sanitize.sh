@@ -58,6 +58,7 @@ for mode in "${MODES[@]}"; do
     asan)
       dir=${ASAN_DIR:-build-asan}
       configure_and_build "$dir" "address,undefined" specula unit_tests accuracy_tests robustness_tests cli_tests server_tests \
+        server_timing_tests \
         server_hostile_tests allocation_tests
       echo "sanitize: asan built in $(( $(date +%s) - start )) s"
       # The slow unwinder: Debian's libraries have no frame pointers, and the fast one stops at the
@@ -74,7 +75,7 @@ for mode in "${MODES[@]}"; do
       ;;
     tsan)
       dir=${TSAN_DIR:-build-tsan}
-      configure_and_build "$dir" "thread" specula server_tests server_hostile_tests accuracy_tests unit_tests
+      configure_and_build "$dir" "thread" specula server_tests server_hostile_tests server_timing_tests accuracy_tests unit_tests
       echo "sanitize: tsan built in $(( $(date +%s) - start )) s"
       export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp:print_suppressions=0:log_path=$ROOT/$dir/sanitizer-reports/tsan"
       reset_reports "$dir"

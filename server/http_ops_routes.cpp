@@ -42,7 +42,7 @@ std::vector<Route> opsRoutes(RouteContext& ctx) {
                       res.set_content(ctx.metrics.exposition(ctx.jobs.gauges()), "text/plain; version=0.0.4; charset=utf-8");
                     },
                     true});
-  routes.push_back({"GET", "/v1/openapi.yaml", "/v1/openapi.yaml",
+  routes.push_back({"GET", "/v1/openapi\\.yaml", "/v1/openapi.yaml",
                     [](const httplib::Request&, httplib::Response& res) {
                       res.set_content(kSpeculaOpenApiYaml, "application/yaml");
                     },

@@ -97,6 +97,12 @@ void addHandler(httplib::Server& svr, const std::string& method, const std::stri
 // The methods httplib dispatches to handlers (HEAD goes to GET's).
 const std::set<std::string> kRoutedMethods = {"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE"};
 
+// A well-formed HTTP/1.x request line's version and origin-form path (not `PRI * HTTP/2.0`, not
+// a lone word): only such a request is answered as being for a route or for no route.
+bool isHttp1Target(const std::string& version, const std::string& path) {
+  return (version == "HTTP/1.1" || version == "HTTP/1.0") && !path.empty() && path[0] == '/';
+}
+
 // The Allow header of a path pattern: its methods, and HEAD where it has GET.
 std::string allowHeader(const std::vector<Route>& routes, const std::string& pattern) {
   std::set<std::string> methods;
@@ -208,7 +214,17 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
         return httplib::Server::HandlerResponse::Handled;
       }
     }
-    // OPTIONS outside a CORS preflight: 405 with Allow on a known path, as for the others.
+    // OPTIONS outside a CORS preflight (httplib has no handlers for it) on an unknown path: 404,
+    // as for every other method there.
+    if (!route && !kRoutedMethods.count(req.method) && isHttp1Target(req.version, req.path)) {
+      http::sendProblem(res, problems::notFound("no route for " + req.method + " " + req.path));
+      if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
+        res.set_header("Connection", "close");
+        tCloseAfterResponse = true;
+      }
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    // On a known path: 405 with Allow, as for the others.
     if (route && !kRoutedMethods.count(req.method)) {
       http::sendProblem(res, problems::methodNotAllowed(req.method, matcher->allow.at(route->pattern)));
       if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
@@ -227,14 +243,17 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
     assignRequestId(req, res);  // httplib's own 400, 414 and 416 come before the pre-routing handler
     // A method httplib does not know (QUERY, ...) fails its request-line parse with 400 before any
     // handler runs; on a known path it is a 405 like any other method the path does not have.
+    const std::string path = req.path.empty() ? req.target.substr(0, req.target.find('?')) : req.path;
     if (res.status == 400 && res.body.empty() && !req.method.empty() && !kRoutedMethods.count(req.method) &&
-        req.method.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ") == std::string::npos) {
-      const std::string path = req.path.empty() ? req.target.substr(0, req.target.find('?')) : req.path;
+        req.method.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ") == std::string::npos &&
+        isHttp1Target(req.version, path)) {
       if (const Route* route = matcher->find(path)) {
         http::sendProblem(res, problems::methodNotAllowed(req.method, matcher->allow.at(route->pattern)));
-        tCloseAfterResponse = true;  // its header lines were never read
-        return;
+      } else {
+        http::sendProblem(res, problems::notFound("no route for " + req.method + " " + path));
       }
+      tCloseAfterResponse = true;  // its header lines were never read
+      return;
     }
     if (res.body.empty() && !res.content_length_) {
       http::sendProblem(res, problemForBareError(req, res.status, config));

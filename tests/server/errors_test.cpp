@@ -70,7 +70,30 @@ TEST(ServerErrors, UnknownJobsAndRoutesAre404) {
   expectProblem(c->Get("/v2/anything"), 404, "not-found");
   const auto wrongMethod = c->Put("/v1/jobs", "{}", "application/json");
   expectProblem(wrongMethod, 405, "method-not-allowed");
-  EXPECT_EQ(wrongMethod->get_header_value("Allow"), "GET, POST");
+  EXPECT_EQ(wrongMethod->get_header_value("Allow"), "GET, HEAD, POST");  // GET answers HEAD too
+}
+
+// RFC 9110: a method the path does not have is 405 with Allow, whatever the method, even ones
+// httplib cannot parse, and before anything about the request's body.
+TEST(ServerErrors, EveryMethodAPathLacksIs405WithAllow) {
+  ServerProcess server;
+  for (const char* method : {"TRACE", "OPTIONS", "QUERY", "PUT"}) {
+    const std::string reply =
+        rawExchange(server.port(), std::string(method) + " /v1/render HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    EXPECT_EQ(reply.rfind("HTTP/1.1 405", 0), 0u) << method << ": " << reply;
+    EXPECT_NE(reply.find("Allow: POST\r\n"), std::string::npos) << method << ": " << reply;
+    EXPECT_NE(reply.find("problems/method-not-allowed"), std::string::npos) << method << ": " << reply;
+  }
+  // A GET with a body on a POST-only path: the method is what is wrong.
+  const std::string get = rawExchange(
+      server.port(), "GET /v1/validate HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\n\r\n{}");
+  EXPECT_EQ(get.rfind("HTTP/1.1 405", 0), 0u) << get;
+  // Unknown paths stay 404 whatever the method.
+  for (const char* method : {"TRACE", "QUERY"}) {
+    const std::string unknown =
+        rawExchange(server.port(), std::string(method) + " /v2/x HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    EXPECT_EQ(unknown.rfind("HTTP/1.1 404", 0), 0u) << unknown;
+  }
 }
 
 TEST(ServerErrors, ImageOfAnUnfinishedJobIs409) {

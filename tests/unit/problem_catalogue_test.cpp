@@ -2,6 +2,8 @@
 // catalogue's status and title: the catalogue is what api/openapi.yaml's enum of types lists.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -91,3 +93,19 @@ TEST(ProblemCatalogue, OtherStatusesKeepTheirStatusUnderACatchAllType) {
 }
 
 }  // namespace
+
+// api/openapi.yaml's enum of problem types is the catalogue, no more and no less: every URI the
+// document names under problems/ is a catalogue type, and every catalogue type is in it.
+TEST(ProblemCatalogueTest, OpenApiEnumIsTheCatalogue) {
+  std::ifstream in(std::string(SPECULA_SOURCE_DIR) + "/api/openapi.yaml");
+  ASSERT_TRUE(in) << "cannot read api/openapi.yaml";
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string base = "- https://specula.dev/problems/";  // the enum's items
+  std::set<std::string> listed;
+  for (size_t at = text.find(base); at != std::string::npos; at = text.find(base, at + 1)) {
+    const size_t from = at + base.size();
+    listed.insert(text.substr(from, text.find_first_of("\n \"", from) - from));
+  }
+  const std::vector<std::string> slugs = problemSlugs();
+  EXPECT_EQ(listed, std::set<std::string>(slugs.begin(), slugs.end()));
+}
