@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include "api/job_status.h"
@@ -72,6 +73,7 @@ TEST(StatusForecast, EtaOfASteadyRenderIsWithinThirtyPercentOfTheTimeLeft) {
     const double left = end - at->at;
     SCOPED_TRACE("at " + std::to_string(mark) + ": eta " + std::to_string(eta.get<double>()) + " s, left " +
                  std::to_string(left) + " s");
+    std::printf("steady render at %.0f%%: eta_s %.2f, time left %.2f\n", 100 * mark, eta.get<double>(), left);
     EXPECT_NEAR(eta.get<double>(), left, 0.3 * left);
   }
   // Never claimed before anything was timed, and only counting down towards the end.
@@ -114,6 +116,8 @@ TEST(StatusForecast, AdaptiveJobsFractionMeasuresTheWayToTheTarget) {
   const auto mid = std::find_if(polls.begin(), polls.end(), [&](const Poll& p) { return p.at >= 0.5 * (start + end); });
   ASSERT_NE(mid, polls.end());
   const double f = mid->status["progress"]["fraction"].get<double>();
+  std::printf("adaptive job at half its duration (%.2f s): fraction %.3f, %lld of %lld samples\n", 0.5 * (end - start), f,
+              static_cast<long long>(last["result"]["samples"].get<int64_t>()), static_cast<long long>(planned));
   EXPECT_GT(f, 0.25) << mid->status.dump();
   EXPECT_LT(f, 0.9) << mid->status.dump();
   EXPECT_TRUE(mid->status["progress"]["eta_s"].is_number()) << mid->status.dump();
@@ -141,6 +145,8 @@ TEST(StatusForecast, QueuedJobSaysWhenItWillStart) {
   const json done3 = waitForState(*c, third, "succeeded", std::chrono::seconds(120));
   const double started2 = *api::parseTimestamp(done2["started_at"].get<std::string>()) - asked;
   const double started3 = *api::parseTimestamp(done3["started_at"].get<std::string>()) - asked;
+  std::printf("queued: queue_eta_s %.2f / %.2f, started after %.2f / %.2f s\n", s2["queue_eta_s"].get<double>(),
+              s3["queue_eta_s"].get<double>(), started2, started3);
   EXPECT_NEAR(s2["queue_eta_s"].get<double>(), started2, 0.3 * started2);
   EXPECT_NEAR(s3["queue_eta_s"].get<double>(), started3, 0.3 * started3);
 }
