@@ -52,7 +52,7 @@ int render(const Args& args) {
   const double buildS = std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart).count();
   Renderer renderer(scene, options);
   const RenderStats stats = renderer.run();
-  if (!quiet) bar.finish();
+  if (!quiet) bar.finish(stats);
   writeImageFile(*out, renderer.film().image(), format, desc.image.exposure, desc.image.tonemap);
   const double mrays = stats.seconds > 0 ? double(stats.rays) / stats.seconds / 1e6 : 0.0;
   char error[48] = "";

@@ -13,8 +13,13 @@ void ProgressBar::update(const RenderProgress& p) {
   const RenderForecast f = eta_.update(p);
   const double interval = tty_ ? 0.1 : 5.0;
   const bool last = p.tilesDone == p.tilesTotal;
+  last_ = p;
   if (!last && p.elapsedS - lastDraw_ < interval) return;
   lastDraw_ = p.elapsedS;
+  draw(p, f);
+}
+
+void ProgressBar::draw(const RenderProgress& p, const RenderForecast& f) {
   constexpr int kWidth = 30;
   const int filled = int(f.fraction * kWidth + 0.5);
   const std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '-');
@@ -29,7 +34,11 @@ void ProgressBar::update(const RenderProgress& p) {
   drawn_ = true;
 }
 
-void ProgressBar::finish() {
+void ProgressBar::finish(const RenderStats& stats) {
+  if (drawn_ && tty_ && stats.estimatedRelError >= 0 && stats.estimatedRelError != last_.estimatedRelError) {
+    last_.estimatedRelError = stats.estimatedRelError;
+    draw(last_, eta_.last());
+  }
   if (drawn_ && tty_) std::fputc('\n', out_);
   std::fflush(out_);
 }

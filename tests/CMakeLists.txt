@@ -32,30 +32,27 @@ target_link_libraries(server_tests PRIVATE PkgConfig::HTTPLIB)
 add_dependencies(server_tests specula)
 add_subdirectory(bench)
 
+# A folder of server tests run as one ctest (one gtest program with the server-process helpers).
+function(specula_server_test_program name folder test)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/${folder}/*.cpp)
+  add_executable(${name} ${sources} server/server_process.cpp server/api_helpers.cpp)
+  target_link_libraries(${name} PRIVATE specula_api PkgConfig::HTTPLIB GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SPECULA_BINARY="$<TARGET_FILE:specula>")
+  add_dependencies(${name} specula)
+  add_test(NAME ${test} COMMAND ${name})
+endfunction()
+
 # The hostile-input corpus (tests/server/hostile/): one server for the whole program, so it is one
 # ctest, not one per case (gtest prints every case, its expected and received answer).
-file(GLOB hostile_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/hostile/*.cpp)
-add_executable(server_hostile_tests ${hostile_sources} server/server_process.cpp server/api_helpers.cpp)
-target_link_libraries(server_hostile_tests PRIVATE specula_api PkgConfig::HTTPLIB GTest::gtest GTest::gtest_main)
-target_include_directories(server_hostile_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(server_hostile_tests PRIVATE
-  SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SPECULA_BINARY="$<TARGET_FILE:specula>")
-add_dependencies(server_hostile_tests specula)
-add_test(NAME server_hostile_corpus COMMAND server_hostile_tests)
+specula_server_test_program(server_hostile_tests hostile server_hostile_corpus)
 set_tests_properties(server_hostile_corpus PROPERTIES LABELS server TIMEOUT 300)
 
 # Status promises against the clock (tests/server/timing/): run alone, another test's load would
 # change a render's rate while it is being timed.
-file(GLOB timing_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/timing/*.cpp)
-add_executable(server_timing_tests ${timing_sources} server/server_process.cpp server/api_helpers.cpp)
-target_link_libraries(server_timing_tests PRIVATE specula_api PkgConfig::HTTPLIB GTest::gtest GTest::gtest_main)
-target_include_directories(server_timing_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(server_timing_tests PRIVATE
-  SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SPECULA_BINARY="$<TARGET_FILE:specula>")
-add_dependencies(server_timing_tests specula)
-add_test(NAME server_status_forecast COMMAND server_timing_tests)
+specula_server_test_program(server_timing_tests timing server_status_forecast)
 set_tests_properties(server_status_forecast PROPERTIES LABELS server RUN_SERIAL TRUE TIMEOUT 600)
 
 # The scene JSON Schema (api/scene.schema.json) against the loader: a Python test in a pinned venv
