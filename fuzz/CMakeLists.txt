@@ -11,14 +11,11 @@ endfunction()
 specula_fuzz_target(fuzz_scene_loader fuzz_scene_loader.cpp)
 specula_fuzz_target(fuzz_mesh_file fuzz_mesh_file.cpp)
 
-# The HTTP layer: the server's own sources (all but main.cpp) compiled into the target, and the
-# OpenAPI header generated as server/CMakeLists.txt generates it.
+# The HTTP layer: the server's own sources (all but main.cpp) compiled into the target, with the
+# headers server/CMakeLists.txt generates (the OpenAPI document, the scene schema, the build info).
 file(GLOB SPECULA_FUZZ_SERVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/server/*.cpp)
 list(FILTER SPECULA_FUZZ_SERVER_SOURCES EXCLUDE REGEX "/server/main\\.cpp$")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/api/openapi.yaml)
-file(READ ${PROJECT_SOURCE_DIR}/api/openapi.yaml SPECULA_OPENAPI_YAML)
-configure_file(${PROJECT_SOURCE_DIR}/server/openapi_yaml.h.in
-               ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_openapi_yaml.h @ONLY)
 specula_fuzz_target(fuzz_http_request fuzz_http_request.cpp ${SPECULA_FUZZ_SERVER_SOURCES})
-target_include_directories(fuzz_http_request PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(fuzz_http_request PRIVATE PkgConfig::HTTPLIB)
+target_include_directories(fuzz_http_request PRIVATE ${PROJECT_BINARY_DIR}/server/generated)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(fuzz_http_request PRIVATE PkgConfig::HTTPLIB OpenSSL::Crypto)

@@ -1,7 +1,9 @@
 # The one executable: `specula render | validate | serve | healthcheck`.
 file(GLOB SPECULA_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(specula ${SPECULA_SERVER_SOURCES})
-target_link_libraries(specula PRIVATE specula_api PkgConfig::HTTPLIB)
+# libcrypto (OpenSSL, already loaded by httplib): SHA-256 of request bodies (server/body_digest.h).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(specula PRIVATE specula_api PkgConfig::HTTPLIB OpenSSL::Crypto)
 
 # api/openapi.yaml is the single description of the HTTP API; the server serves it at
 # GET /v1/openapi.yaml from a header generated here (an edit of the file re-runs this step).

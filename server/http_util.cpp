@@ -44,12 +44,6 @@ double quality(const std::string& accept, const std::string& type) {
   return q;
 }
 
-uint64_t fnv1a(std::string_view s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 }  // namespace
 
 void sendJson(httplib::Response& res, int status, const nlohmann::json& body) {
@@ -130,7 +124,7 @@ std::variant<SceneRequest, api::Problem> readSceneRequest(const httplib::Request
   }
   const long long pixels = (long long)out.scene.image.width * out.scene.image.height;
   if (pixels > config.limits.maxPixels) return api::problems::imageTooLarge(pixels, config.limits.maxPixels);
-  out.digest = fnv1a(req.body);
+  out.digest = digestBody(req.body);
   return out;
 }
 

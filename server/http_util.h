@@ -12,6 +12,7 @@
 
 #include "api/problem.h"
 #include "core/scene/scene_desc.h"
+#include "server/body_digest.h"
 #include "server/serve_config.h"
 
 namespace specula::server::http {
@@ -33,7 +34,7 @@ std::variant<bool, api::Problem> queryFlag(const httplib::Request& req, const ch
 
 struct SceneRequest {
   SceneDesc scene;
-  uint64_t digest = 0;  // of the body, for Idempotency-Key replays
+  BodyDigest digest;  // of the body, for Idempotency-Key replays
 };
 // Content-Type must be application/json (415); the body must parse (400 invalid-json) and be a
 // valid scene under the configured limits (400 invalid-scene with pointers, 413 image-too-large).

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "api/job_status.h"
+#include "server/body_digest.h"
 #include "core/render/film.h"
 #include "core/render/render_eta.h"
 #include "core/render/renderer.h"
@@ -36,7 +37,7 @@ JobOutcome canceledOutcome(CancelReason why, double timeLimitS = 0);
 // Who submitted it, for Idempotency-Key replays (the digest is of the request body).
 struct JobOrigin {
   std::optional<std::string> idempotencyKey;
-  uint64_t digest = 0;
+  BodyDigest digest;
 };
 
 std::string newJobId();                      // 128 random bits as 32 lowercase hex digits

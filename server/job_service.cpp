@@ -32,7 +32,7 @@ JobService::Submission JobService::submit(SceneDesc scene, JobOrigin origin) {
     if (origin.idempotencyKey) {
       if (const auto k = keys_.find(*origin.idempotencyKey); k != keys_.end()) {
         const auto& earlier = jobs_.at(k->second);
-        return {earlier->origin().digest == origin.digest ? Admission::Replayed : Admission::KeyReused, earlier};
+        return {sameBody(earlier->origin().digest, origin.digest) ? Admission::Replayed : Admission::KeyReused, earlier};
       }
     }
   }
@@ -50,7 +50,7 @@ JobService::Submission JobService::submit(SceneDesc scene, JobOrigin origin) {
     // Another request with this key won the race while the marker was written.
     const auto& earlier = jobs_.at(keys_.at(*origin.idempotencyKey));
     store_.remove(job->id());
-    return {earlier->origin().digest == origin.digest ? Admission::Replayed : Admission::KeyReused, earlier};
+    return {sameBody(earlier->origin().digest, origin.digest) ? Admission::Replayed : Admission::KeyReused, earlier};
   }
   if (!accepting_) admission = Admission::ShuttingDown;
   else if (auto pushed = queue_->push(job); pushed != JobQueue::Push::Accepted)

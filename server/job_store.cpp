@@ -18,18 +18,12 @@ namespace {
 constexpr const char* kMarker = ".submitted";
 constexpr const char* kStatus = ".json";
 
-std::string digestHex(uint64_t d) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(d));
-  return buf;
-}
-
 std::string record(const api::JobStatus& status, const JobOrigin& origin) {
   nlohmann::json j;
   j["version"] = 1;
   j["status"] = api::toJson(status);
   j["idempotency_key"] = origin.idempotencyKey ? nlohmann::json(*origin.idempotencyKey) : nullptr;
-  j["request_digest"] = digestHex(origin.digest);
+  j["request_digest"] = storedDigest(origin.digest);
   return j.dump();
 }
 
@@ -43,7 +37,7 @@ StoredJob parseRecord(const fs::path& path) {
   s.status = api::jobStatusFromJson(j.at("status"));
   if (j.contains("idempotency_key") && j.at("idempotency_key").is_string())
     s.origin.idempotencyKey = j.at("idempotency_key").get<std::string>();
-  s.origin.digest = std::stoull(j.value("request_digest", "0"), nullptr, 16);
+  s.origin.digest = digestFromStore(j.value("request_digest", ""));
   return s;
 }
 

@@ -18,9 +18,11 @@ specula_test_folder(unit_tests unit)
 # Server pieces that know no HTTP (the queue forecast, the /metrics histogram, /proc, the log
 # lines), tested directly.
 target_sources(unit_tests PRIVATE
-  ${PROJECT_SOURCE_DIR}/server/queue_forecast.cpp
+  ${PROJECT_SOURCE_DIR}/server/queue_forecast.cpp ${PROJECT_SOURCE_DIR}/server/body_digest.cpp
   ${PROJECT_SOURCE_DIR}/server/histogram.cpp ${PROJECT_SOURCE_DIR}/server/process_stats.cpp
   ${PROJECT_SOURCE_DIR}/server/log_line.cpp ${PROJECT_SOURCE_DIR}/server/access_log.cpp)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(unit_tests PRIVATE OpenSSL::Crypto)
 # Its own program: it replaces the global operator new to count allocations.
 specula_test_folder(allocation_tests allocation)
 specula_test_folder(accuracy_tests accuracy)
