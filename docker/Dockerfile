@@ -30,8 +30,9 @@ RUN SPECULA_DEPS=build ./scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 
 # Parallel jobs (2 suits a 2-core machine; raise it on a bigger one), the targets to build and the
-# ctest labels to run. The flags match scripts/build.sh (Release, Ninja); only the targets that the
-# image and its tests need are built. RUN_TESTS=0 skips the tests (not recommended).
+# ctest labels to run. The flags match scripts/build.sh (Release, Ninja; -Werror is left to
+# development builds); only the targets that the image and its tests need are built. RUN_TESTS=0
+# skips the tests (not recommended).
 ARG JOBS=2
 ARG BUILD_TARGETS="specula unit_tests accuracy_tests"
 ARG TEST_LABELS="unit|accuracy"

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SPECULA_DEPS=build ./scripts/install-deps.sh
-./scripts/build.sh
+BUILD_TARGETS=specula ./scripts/build.sh  # only what it runs
 export SPECULA_ASSETS_DIR=${SPECULA_ASSETS_DIR:-$(pwd)/scenes}
 export SPECULA_DATA_DIR=${SPECULA_DATA_DIR:-$(pwd)/out/data}
 mkdir -p "$SPECULA_DATA_DIR"

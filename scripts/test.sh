@@ -3,5 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
-./scripts/build.sh -DSPECULA_WERROR=ON
+./scripts/build.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --no-tests=error --parallel "$(nproc)" --timeout 900
