@@ -7,7 +7,7 @@
 #include <cmath>
 #include <exception>
 
-#include "api/asset_path.h"
+#include "api/asset_file.h"
 #include "api/json_values.h"
 #include "api/load_context.h"
 #include "core/geometry/mesh_io.h"
@@ -129,17 +129,23 @@ bool readMeshFile(LoadContext& ctx, const JsonNode& node, TriangleMesh& mesh) {
     node.fail("must name an .obj or .ply file, got " + describeJson(node.value()));
     return false;
   }
-  std::string error;
-  auto path = resolveAssetPath(ctx.options.assetRoot, *name, error);
-  if (!path) {
-    node.fail(error);
+  const auto& root = ctx.options.assetRoot;
+  const long long maxBytes = ctx.options.limits.maxAssetFileBytes;
+  if (!ctx.options.loadAssets) {
+    auto problem = checkAssetFile(root, *name, maxBytes);
+    if (problem) node.fail(*problem);
+    return !problem;
+  }
+  auto bytes = readAssetFile(root, *name, maxBytes);
+  if (auto* problem = std::get_if<std::string>(&bytes)) {
+    node.fail(*problem);
     return false;
   }
-  if (!ctx.options.loadAssets) return true;
   try {
-    mesh = loadMeshFile(path->string());
+    const AssetBytes& b = std::get<AssetBytes>(bytes);
+    mesh = loadMeshMemory(std::string(b.begin(), b.end()), *name);
   } catch (const std::exception& e) {
-    node.fail("cannot load the mesh: " + hideResolvedPath(e.what(), *path, *name));
+    node.fail(std::string("cannot load the mesh: ") + e.what());
     return false;
   }
   if (mesh.indices.empty()) {

@@ -1,7 +1,7 @@
 // The "textures" section: checker and image textures, and their core Textures per use.
 #include <exception>
 
-#include "api/asset_path.h"
+#include "api/asset_file.h"
 #include "api/data_uri.h"
 #include "api/did_you_mean.h"
 #include "api/json_values.h"
@@ -41,14 +41,20 @@ void keepImage(LoadContext& ctx, const JsonNode& node, FloatImage image, Texture
 void loadImageFile(LoadContext& ctx, const JsonNode& node, TextureSpec& spec) {
   auto name = readString(node);
   if (!name) return;
-  std::string error;
-  auto path = resolveAssetPath(ctx.options.assetRoot, *name, error);
-  if (!path) return node.fail(error);
-  if (!ctx.options.loadAssets) return;
+  const auto& root = ctx.options.assetRoot;
+  const long long maxBytes = ctx.options.limits.maxAssetFileBytes;
+  if (!ctx.options.loadAssets) {
+    if (auto problem = checkAssetFile(root, *name, maxBytes)) node.fail(*problem);
+    return;
+  }
+  auto bytes = readAssetFile(root, *name, maxBytes);
+  if (auto* problem = std::get_if<std::string>(&bytes)) return node.fail(*problem);
   try {
-    keepImage(ctx, node, decodeImageFile(path->string(), ctx.options.limits.maxTexturePixels), spec);
+    // Errors name the image as the scene wrote it: decoding is from memory, no path is involved.
+    keepImage(ctx, node, decodeImageMemory(std::get<AssetBytes>(bytes), ctx.options.limits.maxTexturePixels, *name),
+              spec);
   } catch (const std::exception& e) {
-    node.fail("cannot read the image: " + hideResolvedPath(e.what(), *path, *name));
+    node.fail(std::string("cannot read the image: ") + e.what());
   }
 }
 

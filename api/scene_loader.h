@@ -20,6 +20,7 @@ struct LoadLimits {
   long long maxTriangles = 20'000'000;     // over all meshes
   long long maxTexturePixels = 1LL << 26;  // over all decoded texture images
   long long maxLightSamples = 1024;        // render.light_samples
+  long long maxAssetFileBytes = 512LL << 20;  // each texture or mesh file, read whole into memory
 };
 
 struct LoadOptions {

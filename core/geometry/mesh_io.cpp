@@ -7,6 +7,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -37,24 +38,48 @@ std::string firstLine(std::string s) {
   return nl == std::string::npos ? s : s.substr(0, nl);
 }
 
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+TriangleMesh loadObjStream(std::istream& in, const std::string& path);
+
 }  // namespace
 
 TriangleMesh loadMeshFile(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowerExtension(path);
   if (ext == ".obj") return loadObj(path);
   if (ext == ".ply") return loadPly(path);
   fail(path, "unsupported mesh format '" + ext + "' (supported: .obj, .ply)");
 }
 
+TriangleMesh loadMeshMemory(const std::string& bytes, const std::string& name) {
+  const std::string ext = lowerExtension(name);
+  if (ext == ".obj") return loadObjMemory(bytes, name);
+  if (ext == ".ply") return loadPlyMemory(bytes, name);
+  fail(name, "unsupported mesh format '" + ext + "' (supported: .obj, .ply)");
+}
+
 TriangleMesh loadObj(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "cannot open file (not found or not a regular file)");
-
-  // The stream overload without a material reader ignores `mtllib`: materials come from the scene,
-  // and a file must not make us open other paths (which could lie outside the asset root).
   std::ifstream in(path);
   if (!in) fail(path, "cannot open file");
+  return loadObjStream(in, path);
+}
+
+TriangleMesh loadObjMemory(const std::string& bytes, const std::string& name) {
+  std::istringstream in(bytes);
+  return loadObjStream(in, name);
+}
+
+namespace {
+
+// The stream overload without a material reader ignores `mtllib`: materials come from the scene,
+// and a file must not make us open other paths (which could lie outside the asset root).
+TriangleMesh loadObjStream(std::istream& in, const std::string& path) {
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
@@ -138,5 +163,7 @@ TriangleMesh loadObj(const std::string& path) {
   if (!problem.empty()) fail(path, problem);
   return mesh;
 }
+
+}  // namespace
 
 }  // namespace specula

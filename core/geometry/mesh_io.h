@@ -11,4 +11,10 @@ TriangleMesh loadMeshFile(const std::string& path);
 TriangleMesh loadObj(const std::string& path);
 TriangleMesh loadPly(const std::string& path);
 
+// The same from the file's bytes, already read; `name` (whose extension picks the format for
+// loadMeshMemory) is what error messages call the file. Nothing is opened.
+TriangleMesh loadMeshMemory(const std::string& bytes, const std::string& name);
+TriangleMesh loadObjMemory(const std::string& bytes, const std::string& name);
+TriangleMesh loadPlyMemory(const std::string& bytes, const std::string& name);
+
 }  // namespace specula

@@ -148,6 +148,10 @@ TriangleMesh loadPly(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open file");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw std::runtime_error(path + ": read error");
+  return loadPlyMemory(data, path);
+}
+
+TriangleMesh loadPlyMemory(const std::string& data, const std::string& path) {
   if (data.empty()) throw std::runtime_error(path + ": empty file");
 
   // ---- Header ----

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -213,10 +214,20 @@ FloatImage decodePath(const std::string& path, const std::string& what, long lon
   return readOpened(*in, what, maxPixels);
 }
 
-FloatImage decodeMemory(const std::vector<unsigned char>& bytes, long long maxPixels) {
-  const std::string what = "image data";
+// The file name's extension (lower case, no dot), or empty.
+std::string extensionOf(const std::string& name) {
+  std::string ext = fs::path(name).extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+FloatImage decodeMemory(const std::vector<unsigned char>& bytes, long long maxPixels, const std::string& name) {
+  const std::string what = name.empty() ? std::string("image data") : name;
   if (bytes.empty()) fail(what, "empty");
-  const std::string format = detectFormat(bytes);
+  std::string format = detectFormat(bytes);
+  // No magic bytes: a named file's extension picks the reader (OIIO creates readers by extension).
+  if (format.empty() && !name.empty()) format = extensionOf(name);
   if (format.empty())
     fail(what, "unrecognised image format (expected PNG, JPEG, EXR, HDR, TIFF, BMP, GIF, WebP, "
                "PNM or TGA 2.0)");
@@ -225,6 +236,11 @@ FloatImage decodeMemory(const std::vector<unsigned char>& bytes, long long maxPi
   // Declared before the input so that it outlives it, whatever happens.
   OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
   std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(format);
+  if (!in && detectFormat(bytes).empty()) {
+    OIIO::geterror();  // drain the thread's error about the unknown extension
+    fail(what, "unrecognised image format (expected PNG, JPEG, EXR, HDR, TIFF, BMP, GIF, WebP, "
+               "PNM or TGA 2.0)");
+  }
   if (!in) fail(what, "no " + format + " reader available: " + oiioError(nullptr));
 
   if (in->supports("ioproxy")) {
@@ -266,13 +282,13 @@ FloatImage decodeImageFile(const std::string& path, long long maxPixels) {
   }
 }
 
-FloatImage decodeImageMemory(const std::vector<unsigned char>& bytes, long long maxPixels) {
+FloatImage decodeImageMemory(const std::vector<unsigned char>& bytes, long long maxPixels, const std::string& name) {
   try {
-    return decodeMemory(bytes, maxPixels);
+    return decodeMemory(bytes, maxPixels, name);
   } catch (const std::runtime_error&) {
     throw;
   } catch (const std::exception& e) {
-    fail("image data", std::string("cannot decode image: ") + e.what());
+    fail(name.empty() ? std::string("image data") : name, std::string("cannot decode image: ") + e.what());
   }
 }
 

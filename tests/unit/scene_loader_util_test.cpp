@@ -1,18 +1,13 @@
-// Building blocks of the scene loader: base64, data URIs, did-you-mean, asset paths, pointers.
+// Building blocks of the scene loader: base64, data URIs, did-you-mean, pointers (asset files: asset_file_test.cpp).
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <unistd.h>
 
-#include "api/asset_path.h"
 #include "api/base64.h"
 #include "api/data_uri.h"
 #include "api/did_you_mean.h"
 #include "api/json_reader.h"
 
-namespace fs = std::filesystem;
 using namespace specula::api;
 
 namespace {
@@ -25,21 +20,6 @@ std::optional<std::vector<unsigned char>> decode(std::string_view s, std::string
   if (errorOut) *errorOut = error;
   return out;
 }
-
-// A fresh empty directory under the system temp dir, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) {
-    path = fs::temp_directory_path() / ("specula_loader_util_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  void write(const std::string& rel, const std::string& content = "x") const {
-    fs::create_directories((path / rel).parent_path());
-    std::ofstream(path / rel) << content;
-  }
-};
 
 }  // namespace
 
@@ -147,59 +127,3 @@ TEST(SceneLoaderJsonPointer, DescribesValuesShortly) {
   EXPECT_EQ(formatNumber(0.001), "0.001");
 }
 
-TEST(SceneLoaderAssetPath, ResolvesFilesInsideTheRoot) {
-  TempDir dir("inside");
-  dir.write("tex/a.png");
-  std::string error;
-  auto p = resolveAssetPath(dir.path, "tex/a.png", error);
-  ASSERT_TRUE(p) << error;
-  EXPECT_EQ(*p, fs::canonical(dir.path / "tex/a.png"));
-  EXPECT_TRUE(resolveAssetPath(dir.path, "tex/../tex/./a.png", error)) << error;  // `..` that stays inside
-}
-
-TEST(SceneLoaderAssetPath, RejectsEscapesAbsolutePathsAndMissingFiles) {
-  TempDir dir("escape");
-  dir.write("root/a.png");
-  dir.write("outside.png");
-  const fs::path root = dir.path / "root";
-  std::string error;
-  EXPECT_FALSE(resolveAssetPath(root, "../outside.png", error));
-  EXPECT_NE(error.find("leaves the asset root"), std::string::npos) << error;
-  EXPECT_FALSE(resolveAssetPath(root, "a/../../outside.png", error));
-  EXPECT_NE(error.find("leaves the asset root"), std::string::npos) << error;
-  EXPECT_FALSE(resolveAssetPath(root, (dir.path / "outside.png").string(), error));
-  EXPECT_NE(error.find("absolute paths are not allowed"), std::string::npos) << error;
-  EXPECT_FALSE(resolveAssetPath(root, "missing.png", error));
-  EXPECT_NE(error.find("file not found: \"missing.png\""), std::string::npos) << error;
-  EXPECT_FALSE(resolveAssetPath(root, ".", error));
-  EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
-  EXPECT_FALSE(resolveAssetPath(root, "", error));
-  EXPECT_FALSE(resolveAssetPath({}, "a.png", error));
-  EXPECT_NE(error.find("no asset root"), std::string::npos) << error;
-}
-
-TEST(SceneLoaderAssetPath, RejectsSymlinksOutOfTheRoot) {
-  TempDir dir("symlink");
-  dir.write("root/inner.png");
-  dir.write("secret/key.png");
-  const fs::path root = dir.path / "root";
-  fs::create_symlink(dir.path / "secret" / "key.png", root / "link.png");
-  fs::create_directory_symlink(dir.path / "secret", root / "linkdir");
-  fs::create_symlink(root / "inner.png", root / "ok.png");
-  // A sibling whose name extends the root's must not count as inside ("/x/root2" vs "/x/root").
-  dir.write("root2/b.png");
-  std::string error;
-  EXPECT_FALSE(resolveAssetPath(root, "link.png", error));
-  EXPECT_NE(error.find("leaves the asset root"), std::string::npos) << error;
-  EXPECT_FALSE(resolveAssetPath(root, "linkdir/key.png", error));
-  EXPECT_NE(error.find("leaves the asset root"), std::string::npos) << error;
-  EXPECT_FALSE(resolveAssetPath(root, "../root2/b.png", error));
-  EXPECT_TRUE(resolveAssetPath(root, "ok.png", error)) << error;  // a link that stays inside is fine
-  EXPECT_FALSE(isWithin("/x/root2/b", "/x/root"));
-  EXPECT_TRUE(isWithin("/x/root/b", "/x/root"));
-  EXPECT_TRUE(isWithin("/x/root/b", "/x/root/"));
-}
-
-TEST(SceneLoaderAssetPath, HidesTheResolvedPathInMessages) {
-  EXPECT_EQ(hideResolvedPath("/srv/assets/a.obj: bad header", "/srv/assets/a.obj", "a.obj"), "a.obj: bad header");
-}
