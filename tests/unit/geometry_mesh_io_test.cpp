@@ -404,4 +404,30 @@ TEST_F(MeshIoTest, CorruptedFilesNeverCrash) {
   EXPECT_GT(loaded, 0);
 }
 
+// From bytes already read (how the scene loader gets asset files): the same meshes, and errors
+// that name the file as given, not a path.
+TEST(MeshIoMemory, LoadsObjAndPlyFromBytesAndNamesThemInErrors) {
+  const TriangleMesh obj = loadMeshMemory("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n", "a/tri.OBJ");
+  ASSERT_EQ(obj.indices.size(), 1u);
+  ASSERT_EQ(obj.positions.size(), 3u);
+  EXPECT_EQ(obj.positions[1].x, 1.0f);
+  EXPECT_EQ(obj.uvs.size(), 3u);
+  for (Enc enc : {Enc::Ascii, Enc::Little, Enc::Big}) {
+    PlySpec spec;
+    spec.enc = enc;
+    expectPyramid(loadMeshMemory(makePly(spec), "pyr.ply"), spec);
+  }
+  auto message = [](const std::string& bytes, const std::string& name) {
+    try {
+      loadMeshMemory(bytes, name);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("", "m/empty.ply"), "m/empty.ply: empty file");
+  EXPECT_EQ(message("v 0 0 0\n", "m/x.obj"), "m/x.obj: OBJ contains no triangle faces");
+  EXPECT_EQ(message("v 0 0 0\n", "m/x.stl"), "m/x.stl: unsupported mesh format '.stl' (supported: .obj, .ply)");
+}
+
 }  // namespace

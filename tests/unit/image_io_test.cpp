@@ -465,3 +465,15 @@ TEST(ImageIoTest, GarbageFileThrowsNamingIt) {
   EXPECT_THROW(decodeImageFile(t.string()), std::runtime_error);
 }
 
+
+// A file's bytes decoded from memory under its name (how the scene loader reads asset files).
+TEST(ImageIoTest, NamedMemoryDecodeNamesTheFileInErrors) {
+  FloatImage img(1, 1);
+  img.set(0, 0, Color(0.0f, 1.0f, 0.0f));
+  const FloatImage back = decodeImageMemory(encodeImage(img, ImageFormat::Png, 1.0f, Tonemap::Clamp), 100, "t/g.png");
+  EXPECT_EQ(back.rgb, (std::vector<float>{0.0f, 1.0f, 0.0f}));
+  const std::vector<unsigned char> text = {'h', 'e', 'l', 'l', 'o'};
+  EXPECT_EQ(messageOf([&] { decodeImageMemory(text, 100, "t/notes.txt"); }).rfind("t/notes.txt: unrecognised image format", 0), 0u);
+  EXPECT_EQ(messageOf([&] { decodeImageMemory(text, 100, "t/bad.png"); }).rfind("t/bad.png: ", 0), 0u);
+  EXPECT_EQ(messageOf([&] { decodeImageMemory(text); }).rfind("image data: unrecognised image format", 0), 0u);
+}
