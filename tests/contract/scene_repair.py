@@ -4,6 +4,7 @@ be parallel, index ranges, files that must exist, an Idempotency-Key used for on
 small enough to render in a moment, before they are sent. Cases generated as invalid are sent as generated. Each repair touches only a value
 that breaks one of those rules (or the size caps), so the rest of the generated scene is tested as is.
 """
+import copy
 import math
 import uuid
 
@@ -131,7 +132,11 @@ def before_call(context, case, kwargs):
     meta = case.meta
     if case.operation.label not in SCENE_OPERATIONS or meta is None or not meta.generation.mode.is_positive:
         return
-    make_renderable(case.body)
+    # A copy first: generated documents may share one object between keys (the same {} as
+    # "render" and "textures"), and a repair of one must not show up in the other.
+    body = copy.deepcopy(case.body)
+    make_renderable(body)
+    case.body = body
     # A key names one request body (a second body under it is 422): a fresh key per valid case.
     headers = case.headers or {}
     if "Idempotency-Key" in headers:
