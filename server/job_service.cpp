@@ -207,13 +207,15 @@ void JobService::complete(const std::shared_ptr<Job>& job, JobOutcome outcome) {
       if (s->startedAt) {
         const double took = at - *s->startedAt;
         averageJobS_ = averageJobS_ == 0 ? took : 0.8 * averageJobS_ + 0.2 * took;
-        // A job's cost: a fixed part (building the scene, encoding, saving) and its samples.
+        // A job's cost: a fixed part (building the scene, encoding, saving) and its samples. The
+        // cost per sample is weighted by samples (decaying sums): a big job's rate says more than
+        // a small one's, whose short first passes cost more per sample.
         if (s->state == JobState::Succeeded && s->result && s->result->samples > 0) {
-          const double perSample = s->result->renderSeconds / double(s->result->samples);
           const double fixed = std::max(0.0, took - s->result->renderSeconds);
-          const bool first = secondsPerSample_ == 0;
-          secondsPerSample_ = first ? perSample : 0.7 * secondsPerSample_ + 0.3 * perSample;
-          jobOverheadS_ = first ? fixed : 0.7 * jobOverheadS_ + 0.3 * fixed;
+          jobOverheadS_ = recentSamples_ == 0 ? fixed : 0.7 * jobOverheadS_ + 0.3 * fixed;
+          recentSamples_ = 0.7 * recentSamples_ + double(s->result->samples);
+          recentRenderS_ = 0.7 * recentRenderS_ + s->result->renderSeconds;
+          secondsPerSample_ = recentRenderS_ / recentSamples_;
         }
       }
     }

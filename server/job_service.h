@@ -75,9 +75,10 @@ class JobService {
   std::map<std::string, std::string> keys_;  // Idempotency-Key -> job id
   bool accepting_ = true;
   double averageJobS_ = 0;
-  // Of the jobs finished lately (moving averages; 0: none yet): render seconds per sample, and
-  // the seconds of a job that are not rendering.
+  // Of the jobs finished lately (0: none yet): render seconds per sample (from decaying sums of
+  // samples and render seconds), and the seconds of a job that are not rendering (moving average).
   double secondsPerSample_ = 0, jobOverheadS_ = 0;
+  double recentSamples_ = 0, recentRenderS_ = 0;
   std::condition_variable stopCv_;
   bool stopping_ = false;
   std::unique_ptr<JobQueue> queue_;  // last: its workers use everything above
