@@ -2,7 +2,8 @@
 // 50 and 75% against the time that really was left; an adaptive job's fraction measuring the way
 // to its target; a queued job's expected start against when it started. The renders are sized
 // from a calibration run, so each lasts a few seconds on any machine and under any sanitizer.
-// These tests run alone (RUN_SERIAL): another test's load would change the rate mid-render.
+// These tests run alone (RUN_SERIAL): another test's load would change the rate mid-render. The
+// 30% bound is the normal build's; sanitizer builds check the same with 50%.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include "api/job_status.h"
 #include "server/api_helpers.h"
 #include "server/server_process.h"
+#include "support/sanitized_build.h"
 
 namespace specula::test {
 namespace {
@@ -21,6 +23,10 @@ using nlohmann::json;
 using std::chrono::milliseconds;
 
 double wallNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
+
+// The stated bound is for the normal build; under a sanitizer (which slows threads, allocation and
+// system calls unevenly, so a render's rate drifts more) the tests check the same things looser.
+const double kTolerance = kSanitizedBuild ? 0.5 : 0.3;
 
 const ServerOptions kOneWorker{{"--workers", "1", "--threads", "2", "--max-spp", "65536"}};
 
@@ -74,7 +80,7 @@ TEST(StatusForecast, EtaOfASteadyRenderIsWithinThirtyPercentOfTheTimeLeft) {
     SCOPED_TRACE("at " + std::to_string(mark) + ": eta " + std::to_string(eta.get<double>()) + " s, left " +
                  std::to_string(left) + " s");
     std::printf("steady render at %.0f%%: eta_s %.2f, time left %.2f\n", 100 * mark, eta.get<double>(), left);
-    EXPECT_NEAR(eta.get<double>(), left, 0.3 * left);
+    EXPECT_NEAR(eta.get<double>(), left, kTolerance * left);
   }
   // Never claimed before anything was timed, and only counting down towards the end.
   for (const Poll& p : polls)
@@ -153,8 +159,8 @@ TEST(StatusForecast, QueuedJobSaysWhenItWillStart) {
   const double started3 = *api::parseTimestamp(done3["started_at"].get<std::string>()) - asked;
   std::printf("queued: queue_eta_s %.2f / %.2f, started after %.2f / %.2f s\n", s2["queue_eta_s"].get<double>(),
               s3["queue_eta_s"].get<double>(), started2, started3);
-  EXPECT_NEAR(s2["queue_eta_s"].get<double>(), started2, 0.3 * started2);
-  EXPECT_NEAR(s3["queue_eta_s"].get<double>(), started3, 0.3 * started3);
+  EXPECT_NEAR(s2["queue_eta_s"].get<double>(), started2, kTolerance * started2);
+  EXPECT_NEAR(s3["queue_eta_s"].get<double>(), started3, kTolerance * started3);
 }
 
 }  // namespace
