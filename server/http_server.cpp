@@ -124,24 +124,6 @@ bool allows(const std::string& allowHeader, const std::string& method) {
   return false;
 }
 
-// httplib answers 404 for a known path with the wrong method; RFC 9110 wants 405 with Allow.
-void addMethodFallbacks(httplib::Server& svr, const std::vector<Route>& routes, size_t bodyLimit) {
-  std::map<std::string, std::set<std::string>> allowed;
-  for (const Route& r : routes) allowed[r.pattern].insert(r.method);
-  for (const auto& [pattern, methods] : allowed) {
-    const std::string allow = allowHeader(routes, pattern);
-    for (const char* m : {"GET", "POST", "PUT", "PATCH", "DELETE"}) {
-      if (methods.count(m)) continue;
-      addHandler(
-          svr, m, pattern,
-          [allow](const httplib::Request& req, httplib::Response& res) {
-            http::sendProblem(res, problems::methodNotAllowed(req.method, allow));
-          },
-          bodyLimit);
-    }
-  }
-}
-
 void setCorsHeaders(httplib::Response& res, const std::string& origin) {
   res.set_header("Access-Control-Allow-Origin", origin);
   if (origin != "*") res.set_header("Vary", "Origin");
@@ -179,7 +161,6 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
     addHandler(svr, r.method, r.pattern, r.handler, config.maxBodyBytes);
     if (seen.insert(r.pattern).second) matcher->patterns.emplace_back(std::regex(r.pattern), &r);
   }
-  addMethodFallbacks(svr, matcher->routes, config.maxBodyBytes);
   for (const auto& [re, route] : matcher->patterns) matcher->allow[route->pattern] = allowHeader(matcher->routes, route->pattern);
 
   svr.set_pre_routing_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
