@@ -60,10 +60,39 @@ find_package(TBB REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# cpp-httplib 0.18 from Debian trixie's source package with Debian's patches, split into a header
+# and its implementation (scripts/fetch-httplib.sh), compiled once here: bookworm's 0.11 reads
+# request heads and chunked bodies without bound.
+set(SPECULA_HTTPLIB_DIR /opt/specula/cpp-httplib CACHE PATH "Folder holding cpp-httplib 0.18's httplib.h and httplib.cc")
+find_path(SPECULA_HTTPLIB_INCLUDE httplib.h PATHS ${SPECULA_HTTPLIB_DIR} NO_DEFAULT_PATH)
+if(NOT SPECULA_HTTPLIB_INCLUDE OR NOT EXISTS ${SPECULA_HTTPLIB_INCLUDE}/httplib.cc)
+  message(FATAL_ERROR "httplib.h and httplib.cc not in ${SPECULA_HTTPLIB_DIR}: run scripts/install-deps.sh")
+endif()
+file(STRINGS ${SPECULA_HTTPLIB_INCLUDE}/httplib.h HTTPLIB_VERSION_LINE REGEX "define CPPHTTPLIB_VERSION ")
+if(NOT HTTPLIB_VERSION_LINE MATCHES "\"0\\.18\\.")
+  message(FATAL_ERROR "${SPECULA_HTTPLIB_INCLUDE}/httplib.h is not cpp-httplib 0.18 (${HTTPLIB_VERSION_LINE})")
+endif()
+add_library(specula_httplib STATIC ${SPECULA_HTTPLIB_INCLUDE}/httplib.cc)
+target_compile_options(specula_httplib PRIVATE -w)  # its own code, not held to our warnings
+target_include_directories(specula_httplib SYSTEM PUBLIC ${SPECULA_HTTPLIB_INCLUDE})
+target_link_libraries(specula_httplib PUBLIC Threads::Threads)
+# The server bounds request heads itself (server/request_head.h), more tightly than these. A
+# listen backlog of 5 (httplib's default) makes the 6th of a burst of connections wait for a SYN
+# retry (1 s, then 3 s).
+# poll(), not select(): select() cannot watch a descriptor >= 1024 (httplib then fails every read
+# on it) and FD_SET of an invalid one is undefined behaviour.
+# Sends never raise SIGPIPE (a client whose server answered early and closed, as for a 413, gets
+# EPIPE instead of being killed).
+target_compile_definitions(specula_httplib PUBLIC CPPHTTPLIB_REQUEST_URI_MAX_LENGTH=16384
+                           CPPHTTPLIB_HEADER_MAX_LENGTH=16384 CPPHTTPLIB_HEADER_MAX_COUNT=128
+                           CPPHTTPLIB_LISTEN_BACKLOG=1024 CPPHTTPLIB_SEND_FLAGS=MSG_NOSIGNAL
+                           CPPHTTPLIB_USE_POLL)
+add_library(specula::httplib ALIAS specula_httplib)
 # OpenImageIO via pkg-config: Debian's CMake config for it names /usr/include/opencv4, which
-# only exists when libopencv-dev is installed.
+# only exists when libopencv-dev is installed. Only the image I/O module links it (core/CMakeLists.txt).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
+# libpng writes the PNGs (core/image/png_writer.cpp) without loading OpenImageIO.
+find_package(PNG 1.6 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(api)

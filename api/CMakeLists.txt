@@ -1,4 +1,4 @@
-# The scene format (shared/scene-format.md) <-> core::SceneDesc, and the job documents.
+# The scene format (docs/scene-format.md) <-> core::SceneDesc, and the job documents.
 file(GLOB SPECULA_API_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(specula_api STATIC ${SPECULA_API_SOURCES})
 target_include_directories(specula_api PUBLIC ${PROJECT_SOURCE_DIR})

@@ -53,6 +53,11 @@ void parseMaterials(LoadContext& ctx, const JsonNode& node);
 void parseObjects(LoadContext& ctx, const JsonNode& node);
 void parseLights(LoadContext& ctx, const JsonNode& node);
 
+// The bytes of a file the scene names (LoadOptions::readAsset, or beneath the asset root), or the
+// message for the scene's error; checkAsset: the same without keeping the bytes (validation).
+std::variant<std::vector<unsigned char>, std::string> readAsset(const LoadContext& ctx, const std::string& name);
+std::optional<std::string> checkAsset(const LoadContext& ctx, const std::string& name);
+
 // Index into SceneDesc::textures for a texture name (which must be a valid entry), made on first use.
 int textureIndex(LoadContext& ctx, const std::string& name, TextureUse use);
 // `name` must be in ctx.textures, else `unknown texture "x" (did you mean "y"?)` at node.

@@ -28,10 +28,16 @@ info:
     Requests are framed strictly (RFC 9112): a Content-Length of anything but digits, several
     different Content-Length values, a Transfer-Encoding other than "chunked" or beside a
     Content-Length, and a body on GET, HEAD or OPTIONS are answered 400 invalid-parameter; more
-    than 100 header fields or 64 KiB of them 431 headers-too-large; a request line over 8192
-    bytes 414 uri-too-long; a body declared more than 4 MiB over --max-body-bytes 413 at once
-    (one less over it is read and dropped, so that the client sees the 413). After such an
-    answer the server closes the connection. A connection that sends nothing for 5 s is closed.
+    than 100 header fields, a header line over 8192 bytes or 64 KiB of them 431
+    headers-too-large; a request line over 8192 bytes 414 uri-too-long (in both cases the rest
+    of the head is not read); a body declared more than 4 MiB over --max-body-bytes 413 at once
+    (one less over it is read and dropped, so that the client sees the 413), a chunked body 413
+    as soon as it passes the limit. After such an answer the server closes the connection.
+    Deadlines hold for a whole phase, not per read: a head not complete 10 s after its first
+    byte (--head-timeout-s) is answered 408 request-timeout, a body not complete 60 s after its
+    head (--body-timeout-s) ends the connection; a new connection that sends nothing for 5 s,
+    and a kept-alive one idle for 2 s, is closed. Pipelined requests are answered in order. At
+    most --max-connections connections are served at once; one more gets 503.
 servers:
   - url: http://localhost:8080
 security:
@@ -279,6 +285,52 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "413": {$ref: "#/components/responses/TooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+  /v1/scenes:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
+    get:
+      operationId: listScenes
+      tags: [render]
+      summary: The bundled scenes (the *.json files at the top of --assets-dir)
+      responses:
+        "200":
+          description: Their names, sorted.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [scenes]
+                properties:
+                  scenes:
+                    type: array
+                    items:
+                      type: object
+                      required: [name, links]
+                      properties:
+                        name: {type: string, pattern: "^[A-Za-z0-9_-]{1,128}$"}
+                        links:
+                          type: object
+                          properties:
+                            self: {type: string}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+  /v1/scenes/{name}:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
+      - name: name
+        in: path
+        required: true
+        schema: {type: string}
+    get:
+      operationId: getScene
+      tags: [render]
+      summary: A bundled scene, as its file holds it (its asset paths resolve on this server)
+      responses:
+        "200":
+          description: The scene document.
+          content:
+            application/json: {schema: {type: object}}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
   /v1/openapi.yaml:
     parameters:
       - $ref: "#/components/parameters/RequestId"
@@ -315,11 +367,17 @@ paths:
     get:
       operationId: getIndex
       tags: [operations]
-      summary: The links to everything else
+      summary: The web page for a browser, the links to everything else for anyone else
+      description: |
+        A request whose Accept names text/html (a browser's) gets the web page: pick or paste a
+        scene, see its validation as you type, submit it, watch the job, download its image,
+        browse the jobs. Any other gets the JSON index.
       security: []
       responses:
         "200":
-          description: The server's name and links.
+          description: The server's name and links, or the page.
+          headers:
+            Vary: {schema: {type: string, const: Accept}}
           content:
             application/json:
               schema:
@@ -328,6 +386,33 @@ paths:
                 properties:
                   name: {type: string, const: specula}
                   links: {type: object, additionalProperties: {type: string}}
+            text/html: {schema: {type: string}}
+  /ui/app.js:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
+    get:
+      operationId: getUiScript
+      tags: [operations]
+      summary: The web page's script
+      security: []
+      responses:
+        "200":
+          description: JavaScript.
+          content:
+            text/javascript: {schema: {type: string}}
+  /ui/app.css:
+    parameters:
+      - $ref: "#/components/parameters/RequestId"
+    get:
+      operationId: getUiStyle
+      tags: [operations]
+      summary: The web page's style sheet
+      security: []
+      responses:
+        "200":
+          description: CSS.
+          content:
+            text/css: {schema: {type: string}}
   /livez:
     parameters:
       - $ref: "#/components/parameters/RequestId"
@@ -631,6 +716,7 @@ components:
             - https://specula.dev/problems/not-found
             - https://specula.dev/problems/method-not-allowed
             - https://specula.dev/problems/not-acceptable
+            - https://specula.dev/problems/request-timeout
             - https://specula.dev/problems/image-not-ready
             - https://specula.dev/problems/no-image
             - https://specula.dev/problems/job-finished
@@ -658,6 +744,11 @@ components:
         pointer: {type: string, description: JSON Pointer of the offending value}
         limit: {type: integer, description: the limit that was exceeded}
         allow: {type: string, description: "method-not-allowed: the path's methods, as in Allow"}
+        max_fields: {type: integer, description: "headers-too-large: header fields a request may have"}
+        max_line_bytes: {type: integer, description: "headers-too-large: bytes of one header line"}
+        max_bytes: {type: integer, description: "headers-too-large: bytes of all header lines; uri-too-long: of the request line"}
+        head_timeout_s: {type: integer, description: "request-timeout: seconds from a request's first byte to its head's end"}
+        body_timeout_s: {type: integer, description: "request-timeout: seconds from the head's end to the body's"}
         errors:
           type: array
           items:

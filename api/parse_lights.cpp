@@ -3,6 +3,7 @@
 #include "api/json_values.h"
 #include "api/load_context.h"
 #include "api/shape_checks.h"
+#include "api/type_table.h"
 
 namespace specula::api {
 namespace {
@@ -57,8 +58,8 @@ std::optional<LightDesc> parseArea(ObjectReader& r) {
   return LightDesc(l);
 }
 
-const std::vector<std::pair<std::string, LightParser>>& lightFactories() {
-  static const std::vector<std::pair<std::string, LightParser>> table = {
+const TypeTable<LightParser>& lightFactories() {
+  static const TypeTable<LightParser> table = {
       {"point", parsePoint}, {"directional", parseDirectional}, {"area", parseArea}};
   return table;
 }
@@ -66,20 +67,8 @@ const std::vector<std::pair<std::string, LightParser>>& lightFactories() {
 void parseLight(LoadContext& ctx, const JsonNode& node) {
   ObjectReader r(node);
   if (!r.valid()) return;
-  auto typeNode = r.require("type");
-  if (!typeNode) return;
-  auto type = readString(*typeNode);
-  if (!type) return;
-  LightParser parser = nullptr;
-  std::vector<std::string> names;
-  for (const auto& entry : lightFactories()) {
-    names.push_back(entry.first);
-    if (entry.first == *type) parser = entry.second;
-  }
-  if (!parser) {
-    typeNode->fail("unknown light type " + quote(*type) + " (expected one of: " + joinNames(names) + ")");
-    return;
-  }
+  const LightParser parser = lookupType(r, lightFactories(), "light");
+  if (!parser) return;
   auto light = parser(r);
   r.reportUnknownKeys();
   if (light) ctx.scene.lights.push_back(*light);

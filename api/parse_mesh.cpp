@@ -129,14 +129,12 @@ bool readMeshFile(LoadContext& ctx, const JsonNode& node, TriangleMesh& mesh) {
     node.fail("must name an .obj or .ply file, got " + describeJson(node.value()));
     return false;
   }
-  const auto& root = ctx.options.assetRoot;
-  const long long maxBytes = ctx.options.limits.maxAssetFileBytes;
   if (!ctx.options.loadAssets) {
-    auto problem = checkAssetFile(root, *name, maxBytes);
+    auto problem = checkAsset(ctx, *name);
     if (problem) node.fail(*problem);
     return !problem;
   }
-  auto bytes = readAssetFile(root, *name, maxBytes);
+  auto bytes = readAsset(ctx, *name);
   if (auto* problem = std::get_if<std::string>(&bytes)) {
     node.fail(*problem);
     return false;

@@ -3,6 +3,7 @@
 #include "api/json_values.h"
 #include "api/load_context.h"
 #include "api/shape_checks.h"
+#include "api/type_table.h"
 
 namespace specula::api {
 namespace {
@@ -93,8 +94,8 @@ std::optional<Shape> parseMeshShape(ObjectReader& r, LoadContext& ctx) {
   return Shape(std::move(*mesh));
 }
 
-const std::vector<std::pair<std::string, ShapeParser>>& objectFactories() {
-  static const std::vector<std::pair<std::string, ShapeParser>> table = {
+const TypeTable<ShapeParser>& objectFactories() {
+  static const TypeTable<ShapeParser> table = {
       {"sphere", parseSphere}, {"ellipsoid", parseEllipsoid}, {"plane", parsePlane},
       {"rectangle", parseRectangle}, {"mesh", parseMeshShape}};
   return table;
@@ -103,20 +104,8 @@ const std::vector<std::pair<std::string, ShapeParser>>& objectFactories() {
 void parseObject(LoadContext& ctx, const JsonNode& node) {
   ObjectReader r(node);
   if (!r.valid()) return;
-  auto typeNode = r.require("type");
-  if (!typeNode) return;
-  auto type = readString(*typeNode);
-  if (!type) return;
-  ShapeParser parser = nullptr;
-  std::vector<std::string> names;
-  for (const auto& entry : objectFactories()) {
-    names.push_back(entry.first);
-    if (entry.first == *type) parser = entry.second;
-  }
-  if (!parser) {
-    typeNode->fail("unknown object type " + quote(*type) + " (expected one of: " + joinNames(names) + ")");
-    return;
-  }
+  const ShapeParser parser = lookupType(r, objectFactories(), "object");
+  if (!parser) return;
   auto shape = parser(r, ctx);
   std::optional<int> material;
   if (auto n = r.require("material")) material = materialReference(ctx, *n);

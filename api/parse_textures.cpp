@@ -6,6 +6,7 @@
 #include "api/did_you_mean.h"
 #include "api/json_values.h"
 #include "api/load_context.h"
+#include "api/type_table.h"
 #include "core/image/image_io.h"
 #include "core/image/tonemap.h"
 
@@ -41,13 +42,11 @@ void keepImage(LoadContext& ctx, const JsonNode& node, FloatImage image, Texture
 void loadImageFile(LoadContext& ctx, const JsonNode& node, TextureSpec& spec) {
   auto name = readString(node);
   if (!name) return;
-  const auto& root = ctx.options.assetRoot;
-  const long long maxBytes = ctx.options.limits.maxAssetFileBytes;
   if (!ctx.options.loadAssets) {
-    if (auto problem = checkAssetFile(root, *name, maxBytes)) node.fail(*problem);
+    if (auto problem = checkAsset(ctx, *name)) node.fail(*problem);
     return;
   }
-  auto bytes = readAssetFile(root, *name, maxBytes);
+  auto bytes = readAsset(ctx, *name);
   if (auto* problem = std::get_if<std::string>(&bytes)) return node.fail(*problem);
   try {
     // Errors name the image as the scene wrote it: decoding is from memory, no path is involved.
@@ -92,8 +91,8 @@ void parseImage(ObjectReader& r, LoadContext& ctx, TextureSpec& spec) {
 }
 
 using TextureParser = void (*)(ObjectReader&, LoadContext&, TextureSpec&);
-const std::vector<std::pair<std::string, TextureParser>>& textureFactories() {
-  static const std::vector<std::pair<std::string, TextureParser>> table = {
+const TypeTable<TextureParser>& textureFactories() {
+  static const TypeTable<TextureParser> table = {
       {"checker", parseChecker}, {"image", parseImage}};
   return table;
 }
@@ -118,8 +117,6 @@ std::shared_ptr<const FloatImage> linearized(const FloatImage& raw) {
 
 void parseTextures(LoadContext& ctx, const JsonNode& node) {
   if (!node.value().is_object()) return node.expected("an object mapping texture names to textures");
-  std::vector<std::string> typeNames;
-  for (const auto& entry : textureFactories()) typeNames.push_back(entry.first);
   for (const auto& item : node.value().items()) {
     TextureSpec& spec = ctx.textures[item.key()];
     const JsonNode texNode = node.child(item.key());
@@ -127,17 +124,8 @@ void parseTextures(LoadContext& ctx, const JsonNode& node) {
     ObjectReader r(texNode);
     if (!r.valid()) continue;
     const size_t issuesBefore = ctx.issues.size();
-    auto typeNode = r.require("type");
-    if (!typeNode) continue;
-    auto type = readString(*typeNode);
-    if (!type) continue;
-    TextureParser parser = nullptr;
-    for (const auto& entry : textureFactories())
-      if (entry.first == *type) parser = entry.second;
-    if (!parser) {
-      typeNode->fail("unknown texture type " + quote(*type) + " (expected one of: " + joinNames(typeNames) + ")");
-      continue;
-    }
+    const TextureParser parser = lookupType(r, textureFactories(), "texture");
+    if (!parser) continue;
     parser(r, ctx, spec);
     r.reportUnknownKeys();
     spec.valid = ctx.issues.size() == issuesBefore;

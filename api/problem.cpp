@@ -123,16 +123,29 @@ Problem unsupportedMediaType(const std::string& got) {
   return make("unsupported-media-type", "the body must be application/json, got " + (got.empty() ? std::string("no Content-Type") : got));
 }
 
-Problem headersTooLarge(size_t maxFields, size_t maxBytes) {
-  Problem p = make("headers-too-large", "a request may have at most " + std::to_string(maxFields) + " header fields of " +
-                       std::to_string(maxBytes) + " bytes in all");
+Problem headersTooLarge(size_t maxFields, size_t maxLineBytes, size_t maxBytes) {
+  Problem p = make("headers-too-large", "a request may have at most " + std::to_string(maxFields) +
+                                            " header fields, each line at most " + std::to_string(maxLineBytes) +
+                                            " bytes, " + std::to_string(maxBytes) + " bytes in all");
   p.extensions["max_fields"] = maxFields;
+  p.extensions["max_line_bytes"] = maxLineBytes;
   p.extensions["max_bytes"] = maxBytes;
   return p;
 }
 
-Problem uriTooLong() {
-  return make("uri-too-long", "the request line is longer than 8192 bytes");
+Problem uriTooLong(size_t maxBytes) {
+  Problem p = make("uri-too-long", "the request line is longer than " + std::to_string(maxBytes) + " bytes");
+  p.extensions["max_bytes"] = maxBytes;
+  return p;
+}
+
+Problem requestTimeout(long long headS, long long bodyS) {
+  Problem p = make("request-timeout", "a request's head must arrive within " + std::to_string(headS) +
+                                          " s of its first byte, and its body within " + std::to_string(bodyS) +
+                                          " s of its head");
+  p.extensions["head_timeout_s"] = headS;
+  p.extensions["body_timeout_s"] = bodyS;
+  return p;
 }
 
 Problem rangeNotSatisfiable() {
@@ -172,9 +185,22 @@ Problem storageUnavailable(const std::string& detail) {
   return p;
 }
 
+Problem backendUnavailable(const std::string& detail) {
+  Problem p = make("service-unavailable", detail + "; retry later");
+  p.retryAfterS = 2;
+  return p;
+}
+
 Problem serviceUnavailable() {
   Problem p = make("service-unavailable", "the server cannot answer this request now; retry later");
   p.retryAfterS = 5;
+  return p;
+}
+
+Problem tooManyConnections(size_t max) {
+  Problem p = make("service-unavailable", "the server is serving its most connections at once (" +
+                                              std::to_string(max) + "); retry later");
+  p.retryAfterS = 1;
   return p;
 }
 

@@ -41,8 +41,9 @@ Problem jobFinished(const std::string& jobId, const std::string& state);       /
 Problem payloadTooLarge(unsigned long long limitBytes);         // 413: request body
 Problem imageTooLarge(long long pixels, long long limit);       // 413: width x height over the limit
 Problem unsupportedMediaType(const std::string& got);           // 415
-Problem headersTooLarge(size_t maxFields, size_t maxBytes);     // 431
-Problem uriTooLong();                                           // 414
+Problem headersTooLarge(size_t maxFields, size_t maxLineBytes, size_t maxBytes);  // 431
+Problem uriTooLong(size_t maxBytes);                              // 414
+Problem requestTimeout(long long headS, long long bodyS);         // 408: head or body not in time
 Problem rangeNotSatisfiable();                                  // 416: a Range header httplib cannot parse
 Problem idempotencyKeyReused(const std::string& jobId);         // 422
 Problem queueFull(int retryAfterS);                             // 429
@@ -50,8 +51,10 @@ Problem queueFull(int retryAfterS);                             // 429
 Problem renderFailed(const std::string& jobId, const std::string& reason, const std::string& message);
 Problem internalError(const std::string& detail);               // 500
 Problem shuttingDown();                                         // 503
+Problem backendUnavailable(const std::string& detail);          // 503: the cluster's database is out of reach
 Problem storageUnavailable(const std::string& detail);          // 503: the job cannot be recorded in --data-dir
 Problem serviceUnavailable();                                   // 503: answered by httplib, not by a route
+Problem tooManyConnections(size_t max);                         // 503: at the connection bound
 // Any other status an HTTP layer answers by itself: bad-request (4xx) or internal (5xx), with
 // `status` the given one.
 Problem otherError(int status);

@@ -14,6 +14,7 @@ const std::vector<ProblemType>& problemTypes() {
       {"not-found", 404, "Not found"},
       {"method-not-allowed", 405, "Method not allowed"},
       {"not-acceptable", 406, "No acceptable representation"},
+      {"request-timeout", 408, "Request not received in time"},
       {"image-not-ready", 409, "Image not ready"},
       {"no-image", 409, "Job has no image"},
       {"job-finished", 409, "Job already finished"},

@@ -1,9 +1,12 @@
 #pragma once
-// The scene format (shared/scene-format.md) -> specula::SceneDesc. Every rule of the contract is
+// The scene format (docs/scene-format.md) -> specula::SceneDesc. Every rule of the contract is
 // checked here; a document that breaks any is rejected with all its issues in one SceneError.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string_view>
+#include <variant>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -32,6 +35,12 @@ struct LoadOptions {
   // (the server's fast validation). Image textures then hold a 1x1 grey placeholder and file
   // meshes are empty: such a SceneDesc is for validation only, not for rendering.
   bool loadAssets = true;
+  // Where the files a scene names come from. Unset: beneath assetRoot (asset_file.h). Set: this
+  // reader, given the name as the scene wrote it and the size limit, returning the bytes or the
+  // message for the scene's error (the cluster records a job's files as the accepting replica
+  // reads them, and serves them from its database to the replicas that render the job).
+  std::function<std::variant<std::vector<unsigned char>, std::string>(const std::string& name, long long maxBytes)>
+      readAsset;
 };
 
 SceneDesc parseScene(const nlohmann::json& doc, const LoadOptions& options);  // throws SceneError

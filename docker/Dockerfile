@@ -3,19 +3,21 @@
 #   docker build -f docker/Dockerfile -t specula .
 #   docker run --rm -p 8080:8080 -v specula-data:/var/lib/specula specula
 #
-# Two stages on Debian 12:
-# - builder: installs the build dependencies with scripts/install-deps.sh (the same list the README
-#   and CI use), builds the `specula` executable and the unit and accuracy tests (Release, Ninja),
-#   runs those tests, and derives the runtime package list from the binary (docker/runtime-packages.sh:
-#   ldd + dpkg -S), so the runtime stage installs exactly what the executable links against.
-# - runtime: debian:bookworm-slim plus that list, the executable, the bundled scenes, and a
-#   non-root user. No compiler, no headers, no test binaries.
+# Two stages:
+# - builder (Debian 12): installs the build dependencies with scripts/install-deps.sh (the same list
+#   the README and CI use), builds the `specula` executable and the unit and accuracy tests
+#   (Release, Ninja), runs those tests, and stages the runtime files: the shared-object closure of
+#   the binary and of its image I/O module (docker/runtime-closure.sh: ldd, each library checked
+#   against dpkg), copied as files; the module goes to /usr/local/lib/specula/, where the binary
+#   looks for it (../lib/specula/ beside /usr/local/bin/).
+# - runtime: from scratch, those files, the executable, the bundled scenes and a non-root user.
+#   No shell, no package manager, no compiler, no headers, no test binaries, and none of the
+#   libraries Debian's OpenImageIO package depends on but the binary never loads.
 #
 # docker/test-image.sh builds this file with podman on a machine without a container registry
 # (debootstrap-made base images imported under these same names) and checks the result.
 
 ARG DEBIAN_IMAGE=debian:bookworm
-ARG DEBIAN_SLIM_IMAGE=debian:bookworm-slim
 
 # --------------------------------------------------------------------------------------------------
 FROM ${DEBIAN_IMAGE} AS builder
@@ -24,7 +26,7 @@ ENV DEBIAN_FRONTEND=noninteractive
 WORKDIR /src
 
 # The dependency layer depends on the install list alone, so editing the sources keeps it cached.
-COPY scripts/install-deps.sh scripts/install-deps.sh
+COPY scripts/install-deps.sh scripts/fetch-httplib.sh scripts/debian-archive.sh scripts/
 RUN SPECULA_DEPS=build ./scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 
 COPY . .
@@ -46,32 +48,30 @@ RUN if [ "${RUN_TESTS}" = 1 ]; then \
       || { echo "builder: the ${TEST_LABELS} tests failed" >&2; exit 1; }; \
     fi
 
-# The runtime stage's packages, derived from the binary (fails on a library no package owns).
-RUN mkdir -p /out \
- && docker/runtime-packages.sh build/server/specula > /out/runtime-packages.txt \
- && dpkg-query -W -f='${Package}=${Version}\n' $(cat /out/runtime-packages.txt) > /out/runtime-packages.versions \
- && echo "runtime packages ($(wc -l < /out/runtime-packages.txt)):" && tr '\n' ' ' < /out/runtime-packages.txt && echo \
- && cp build/server/specula /out/specula
+# The runtime image's files, staged under /out/root: the shared-object closure of the binary
+# (docker/runtime-closure.sh; each library checked to come from a Debian package, whose version and
+# copyright file are recorded), the binary, the bundled scenes, a user and its data folder.
+ARG SPECULA_UID=10001
+RUN docker/runtime-closure.sh /out/root build/server/specula build/server/libspecula_imageio.so \
+ && install -D -m 0755 build/server/specula /out/root/usr/local/bin/specula \
+ && install -D -m 0644 build/server/libspecula_imageio.so /out/root/usr/local/lib/specula/libspecula_imageio.so \
+ && mkdir -p /out/root/usr/local/share/specula /out/root/tmp /out/root/proc /out/root/dev /out/root/sys /out/data \
+ && cp -a scenes /out/root/usr/local/share/specula/scenes \
+ && chmod 1777 /out/root/tmp \
+ && printf 'root:x:0:0:root:/root:/usr/sbin/nologin\nspecula:x:%s:%s:Specula:/var/lib/specula:/usr/sbin/nologin\n' \
+      "${SPECULA_UID}" "${SPECULA_UID}" > /out/root/etc/passwd \
+ && printf 'root:x:0:\nspecula:x:%s:\n' "${SPECULA_UID}" > /out/root/etc/group \
+ && echo "runtime packages ($(wc -l < /out/root/usr/local/share/specula/runtime-packages.txt)):" \
+ && tr '\n' ' ' < /out/root/usr/local/share/specula/runtime-packages.txt && echo
 
 # --------------------------------------------------------------------------------------------------
-FROM ${DEBIAN_SLIM_IMAGE} AS runtime
+# No base image: only what the binary loads. No shell, no package manager, no libraries that
+# nothing loads.
+FROM scratch AS runtime
 
 ARG SPECULA_UID=10001
-
-COPY --from=builder /out/runtime-packages.txt /out/runtime-packages.versions /usr/local/share/specula/
-RUN export DEBIAN_FRONTEND=noninteractive \
- && apt-get update -qq \
- && apt-get install -y -qq --no-install-recommends $(cat /usr/local/share/specula/runtime-packages.txt) \
- && apt-get clean \
- && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /var/log/apt /var/log/dpkg.log
-
-RUN groupadd --system --gid "${SPECULA_UID}" specula \
- && useradd --system --uid "${SPECULA_UID}" --gid specula --home-dir /var/lib/specula \
-      --no-create-home --shell /usr/sbin/nologin specula \
- && install -d -o specula -g specula -m 0750 /var/lib/specula
-
-COPY --from=builder /out/specula /usr/local/bin/specula
-COPY --from=builder /src/scenes /usr/local/share/specula/scenes
+COPY --from=builder /out/root/ /
+COPY --from=builder --chown=${SPECULA_UID}:${SPECULA_UID} /out/data/ /var/lib/specula/
 
 # Defaults for `specula serve` in a container: listen on every interface (the server's own default
 # is loopback), keep finished jobs in the volume, resolve scene file references against the bundled
@@ -80,7 +80,8 @@ COPY --from=builder /src/scenes /usr/local/share/specula/scenes
 # SPECULA_* setting (SPECULA_WORKERS, SPECULA_THREADS, SPECULA_QUEUE, SPECULA_MAX_*,
 # SPECULA_JOB_TIME_LIMIT, SPECULA_KEEP_FINISHED, SPECULA_API_TOKEN, SPECULA_CORS_ORIGIN, ...) keeps
 # the server's own default unless given with `-e`; `specula serve --help` lists them.
-ENV SPECULA_HOST=0.0.0.0 \
+ENV PATH=/usr/local/bin \
+    SPECULA_HOST=0.0.0.0 \
     SPECULA_PORT=8080 \
     SPECULA_DATA_DIR=/var/lib/specula \
     SPECULA_ASSETS_DIR=/usr/local/share/specula/scenes \

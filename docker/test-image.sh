@@ -15,10 +15,11 @@
 #      with tmpfs where a container has writable space: the binary's libraries all resolve, no
 #      toolchain, the user and its data dir; `specula render` in a chroot as that user
 #   7. the entrypoint with the image's env, as pid 1 of its own pid namespace in that chroot, as the
-#      image's non-root user, on a free loopback port: /readyz and /healthz, two bundled scenes
-#      POSTed to /v1/render (whole PNGs of the scene's size), jobs written to the data volume, the
+#      image's non-root user, on a free loopback port: /readyz and /healthz, the web page, every
+#      bundled scene POSTed to /v1/render (whole PNGs of the scene's size; two have image
+#      textures) and one as EXR, jobs written to the data volume, the
 #      image's HEALTHCHECK command, SIGTERM during a render -> exit 0 within docker stop's 10 s
-#   8. the image size
+#   8. the image size, printed as `image size: N MiB`; more than MAX_IMAGE_MIB (420) fails
 #
 # Run as root. Environment: IMAGE (default localhost/specula:test), JOBS (default: nproc),
 # SPECULA_DOCKER_CACHE (default /var/cache/specula-docker), STORAGE_DRIVER (auto|overlay|vfs),
@@ -39,7 +40,10 @@ CACHE=${SPECULA_DOCKER_CACHE:-/var/cache/specula-docker}
 SUITE=bookworm
 BASE_FULL=docker.io/library/debian:$SUITE
 BASE_SLIM=docker.io/library/debian:$SUITE-slim
-SCENES=(two_mirrors.json soft_shadows.json)   # POSTed to /v1/render
+SCENES=()  # every bundled scene, POSTed to /v1/render (two of them have image textures)
+for f in scenes/*.json; do SCENES+=("$(basename "$f")"); done
+EXR_SCENE=two_mirrors.json                    # also asked for as EXR
+MAX_IMAGE_MIB=${MAX_IMAGE_MIB:-420}           # the image may not be larger
 INFLIGHT_SCENE=two_mirrors_aa.json            # rendering when SIGTERM arrives
 LIVENESS_PATH=/healthz   # what `specula healthcheck` asks by default
 
@@ -355,21 +359,25 @@ mount -t tmpfs -o "mode=750,uid=$SPEC_UID,gid=$SPEC_GID,size=256m" tmpfs "$root/
   && MOUNTS+=("$root/var/lib/specula")
 
 # Runs a command in the image as its user, with only the image's environment (plus extra NAME=VALUE
-# words given before --), in its working directory: what `podman run` would do.
+# words given before --): what `podman run` would do, except that the working directory is / (the
+# image has no tool to change it after chroot; the server uses absolute folders only).
 # image_cmd sets CMD to that command line (so that `"${CMD[@]}" &` gives the server's own pid:
-# chroot and env exec, no shell stays in between); in_image runs it.
+# env and chroot exec, no shell stays in between); in_image runs it.
 image_cmd() {
   local extra=()
   while [ $# -gt 0 ] && [ "$1" != -- ]; do extra+=("$1"); shift; done
   shift
-  CMD=(chroot --userspec="$SPEC_UID:$SPEC_GID" --groups="$SPEC_GID" "$root"
-       /usr/bin/env -i -C "${workdir:-/}" "${IMAGE_ENV[@]}" "${extra[@]}" "$@")
+  CMD=(/usr/bin/env -i "${IMAGE_ENV[@]}" "${extra[@]}"
+       /usr/sbin/chroot --userspec="$SPEC_UID:$SPEC_GID" --groups="$SPEC_GID" "$root" "$@")
 }
 in_image() { image_cmd "$@"; "${CMD[@]}"; }
 
-missing=$(chroot "$root" ldd /usr/local/bin/specula | grep 'not found' || true)
+# The image has no ldd (no shell at all): its own loader lists what the binary resolves to.
+listing=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list /usr/local/bin/specula) || die "the image's loader cannot list the binary's libraries"
+missing=$(grep 'not found' <<<"$listing" || true)
 [ -z "$missing" ] || die "libraries missing in the runtime image: $missing"
-ok "ldd: all $(chroot "$root" ldd /usr/local/bin/specula | grep -c '=>') libraries resolve"
+[ ! -e "$mnt/bin/sh" ] && [ ! -e "$mnt/usr/bin/apt-get" ] || die "the runtime image has a shell or apt"
+ok "the loader resolves all $(grep -c '=>' <<<"$listing") libraries; no shell, no apt"
 
 cat > "$WORK/png_check.py" <<'EOF'
 # png_check.py FILE WIDTH HEIGHT: a complete, valid PNG (signature, chunk CRCs, IHDR, IDAT inflates
@@ -459,6 +467,15 @@ ok "ready on $base: '${srv_cmd% }', host pid $SERVER_HOST_PID = pid $nspid of it
 [ "$nspid" = 1 ] || die "the server is not pid 1 of its namespace"
 curl -fsS -o /dev/null --max-time 5 "$base$LIVENESS_PATH" || die "GET $LIVENESS_PATH failed"
 ok "GET $LIVENESS_PATH 200, GET /readyz 200"
+# The web page and the bundled scenes it offers, from the image.
+page=$(curl -fsS --max-time 5 -H 'Accept: text/html' "$base/") || die "GET / (text/html) failed"
+grep -q '<script src="/ui/app.js">' <<<"$page" || die "GET / for a browser is not the web page"
+curl -fsS -o /dev/null --max-time 5 "$base/ui/app.js" || die "GET /ui/app.js failed"
+listed=$(curl -fsS --max-time 5 "$base/v1/scenes") || die "GET /v1/scenes failed"
+for s in "${SCENES[@]}"; do
+  grep -q "\"name\":\"${s%.json}\"" <<<"$listed" || die "GET /v1/scenes does not list ${s%.json}: $listed"
+done
+ok "GET / serves the web page; /v1/scenes lists the ${#SCENES[@]} bundled scenes"
 
 for s in "${SCENES[@]}"; do
   read -r w h < <(scene_size "$ctx/scenes/$s")
@@ -472,6 +489,13 @@ for s in "${SCENES[@]}"; do
   info=$(python3 "$WORK/png_check.py" "$WORK/${s%.json}.png" "$w" "$h") || die "POST /v1/render $s: invalid PNG"
   ok "POST /v1/render $s: 200 image/png, $info, $(python3 -c "import time; print(f'{time.time() - $t:.1f}')") s"
 done
+# The EXR path: the same scene asked for as image/x-exr.
+meta=$(curl -sS -o "$WORK/exr.exr" -w '%{http_code} %{content_type}' --max-time 300 -H 'Accept: image/x-exr' \
+         -H 'Content-Type: application/json' --data-binary "@$ctx/scenes/$EXR_SCENE" "$base/v1/render") \
+  || die "POST /v1/render $EXR_SCENE as EXR: curl failed"
+[ "$meta" = "200 image/x-exr" ] || die "POST /v1/render $EXR_SCENE as EXR answered '$meta'"
+[ "$(head -c 4 "$WORK/exr.exr" | od -An -tx1 | tr -d ' ')" = 762f3101 ] || die "the EXR answer is not an OpenEXR file"
+ok "POST /v1/render $EXR_SCENE with Accept: image/x-exr: 200, OpenEXR, $(stat -c %s "$WORK/exr.exr") bytes"
 # Finished jobs persist under SPECULA_DATA_DIR (the volume), written by the image's user.
 [ -n "$(find "$root/var/lib/specula" -mindepth 1 -user "$SPEC_UID" -print -quit)" ] \
   || die "nothing written by specula under SPECULA_DATA_DIR=/var/lib/specula"
@@ -520,5 +544,8 @@ ok "HEALTHCHECK fails once the server is gone"
 step "8/8 image size"
 size=$(cfg '{{.Size}}')
 slim=$(podman image inspect --format '{{.Size}}' "$BASE_SLIM")
-ok "$IMAGE: $size bytes ($(numfmt --to=iec "$size")); base $BASE_SLIM: $(numfmt --to=iec "$slim")"
+mib=$(( size / 1048576 ))
+echo "image size: $mib MiB"
+ok "$IMAGE: $size bytes ($(numfmt --to=iec "$size")); for comparison, $BASE_SLIM alone: $(numfmt --to=iec "$slim")"
+[ "$mib" -le "$MAX_IMAGE_MIB" ] || die "the image is $mib MiB, over the bound of $MAX_IMAGE_MIB MiB"
 echo "    use it: CONTAINERS_STORAGE_CONF=$CONTAINERS_STORAGE_CONF podman images"

@@ -24,6 +24,8 @@
 #include <string_view>
 #include <vector>
 
+#include <sys/socket.h>
+
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
@@ -31,6 +33,7 @@
 #include "core/embree/embree_device.h"
 #include "fuzz/fuzz_support.h"
 #include "server/http_server.h"
+#include "server/request_head.h"
 #include "server/job_service.h"
 
 using namespace specula;
@@ -51,6 +54,16 @@ void quietStderr() {
   }
 }
 
+// One end of a socket pair made once per process; the other end is kept open and never written.
+int openIdleSocket() {
+  static const int fd = [] {
+    int fds[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM, 0, fds) != 0) fuzz::fuzzFail("socketpair failed");
+    return fds[0];
+  }();
+  return fd;
+}
+
 class MemoryStream : public httplib::Stream {
  public:
   explicit MemoryStream(std::string input) : in_(std::move(input)) {}
@@ -62,6 +75,7 @@ class MemoryStream : public httplib::Stream {
     pos_ += n;
     return ssize_t(n);
   }
+  std::string_view unread() const { return std::string_view(in_).substr(pos_); }
   ssize_t write(const char* ptr, size_t size) override {
     out.append(ptr, size);
     return ssize_t(size);
@@ -74,7 +88,10 @@ class MemoryStream : public httplib::Stream {
     ip = "127.0.0.1";
     port = 8080;
   }
-  socket_t socket() const override { return INVALID_SOCKET; }
+  // Routes ask httplib whether the client is still there (req.is_connection_closed, which
+  // select()s on this descriptor): a connected socket whose peer stays open and silent answers
+  // "yes, connected", as a waiting client's would. INVALID_SOCKET would reach FD_SET(-1).
+  socket_t socket() const override { return openIdleSocket(); }
 
   bool atEnd() const { return pos_ >= in_.size(); }
   void substituteUnread(const std::string& from, const std::string& to) {
@@ -90,11 +107,14 @@ class MemoryStream : public httplib::Stream {
 };
 
 // process_request is protected: this is the one seam needed, and it is public httplib API for
-// subclasses.
-class InMemoryServer : public httplib::Server {
+// subclasses. As in GuardedServer's connection loop, a head is bounded before httplib reads it
+// (a head over a bound or never complete ends the connection there).
+class InMemoryServer : public server::GuardedServer {
  public:
   bool serveOne(MemoryStream& stream, bool& connectionClosed, std::string& method) {
-    return process_request(stream, false, connectionClosed, [&method](httplib::Request& req) { method = req.method; });
+    if (server::scanRequestHead(stream.unread()).state != server::HeadScan::State::complete) return false;
+    return process_request(stream, "127.0.0.1", 40000, "127.0.0.1", 8080, false, connectionClosed,
+                           [&method](httplib::Request& req) { method = req.method; });
   }
 };
 

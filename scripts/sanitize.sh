@@ -2,8 +2,9 @@
 # Sanitizer runs of the test suite (our code instrumented; Debian's Embree, TBB, OpenImageIO and
 # httplib are not):
 #   asan: -fsanitize=address,undefined into ${ASAN_DIR:-build-asan}, then
-#         ctest -L 'unit|accuracy|robustness|cli|server|allocation'
-#   tsan: -fsanitize=thread into ${TSAN_DIR:-build-tsan}, then the server tests and the tests that
+#         ctest -L '^(unit|accuracy|robustness|cli|server|allocation|cluster)$' (not client, browser, ...)
+#   tsan: -fsanitize=thread into ${TSAN_DIR:-build-tsan}, then the server tests, the cluster's replicas
+#         (their workers, heartbeat and connection pool are threads) and the tests that
 #         drive the tile scheduler and the film on several threads (renderer control, determinism,
 #         render threads, film)
 # Both use -O1 -g1 (line tables for the reports), -fno-sanitize-recover=all and
@@ -58,8 +59,8 @@ for mode in "${MODES[@]}"; do
     asan)
       dir=${ASAN_DIR:-build-asan}
       configure_and_build "$dir" "address,undefined" specula unit_tests accuracy_tests robustness_tests cli_tests server_tests \
-        server_timing_tests \
-        server_hostile_tests allocation_tests
+        server_timing_tests server_edge_tests \
+        server_hostile_tests allocation_tests cluster_tests cluster_replica_tests
       echo "sanitize: asan built in $(( $(date +%s) - start )) s"
       # The slow unwinder: Debian's libraries have no frame pointers, and the fast one stops at the
       # first of their frames, so a leak's stack would not show who allocated it (lsan.supp).
@@ -68,19 +69,21 @@ for mode in "${MODES[@]}"; do
       export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
       reset_reports "$dir"
       rc=0
-      run_tests "$dir" -L 'unit|accuracy|robustness|cli|server|allocation' || rc=1
+      run_tests "$dir" -L '^(unit|accuracy|robustness|cli|server|allocation|cluster)$' || rc=1
       check_reports "$dir" || rc=1
       [ $rc -eq 0 ] || failed+=(asan)
       unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
       ;;
     tsan)
       dir=${TSAN_DIR:-build-tsan}
-      configure_and_build "$dir" "thread" specula server_tests server_hostile_tests server_timing_tests accuracy_tests unit_tests
+      configure_and_build "$dir" "thread" specula server_tests server_hostile_tests server_timing_tests server_edge_tests \
+        accuracy_tests unit_tests cluster_replica_tests
       echo "sanitize: tsan built in $(( $(date +%s) - start )) s"
       export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp:print_suppressions=0:log_path=$ROOT/$dir/sanitizer-reports/tsan"
       reset_reports "$dir"
       rc=0
       run_tests "$dir" -L server || rc=1
+      run_tests "$dir" -R '^cluster_replicas$' || rc=1
       run_tests "$dir" -L accuracy -R 'RendererControlTest|DeterminismTest' || rc=1
       run_tests "$dir" -L unit -R 'FilmTest|RenderThreadsTest' || rc=1
       check_reports "$dir" || rc=1

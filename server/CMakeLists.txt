@@ -1,9 +1,13 @@
 # The one executable: `specula render | validate | serve | healthcheck`.
-file(GLOB SPECULA_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Cluster mode's service and piece workers (server/cluster/) are part of it; its database layer
+# (server/cluster/db/) is a library of its own, which the cluster tests link without the server.
+file(GLOB SPECULA_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cluster/*.cpp)
 add_executable(specula ${SPECULA_SERVER_SOURCES})
 # libcrypto (OpenSSL, already loaded by httplib): SHA-256 of request bodies (server/body_digest.h).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-target_link_libraries(specula PRIVATE specula_api PkgConfig::HTTPLIB OpenSSL::Crypto)
+target_link_libraries(specula PRIVATE specula_api specula::httplib OpenSSL::Crypto specula_cluster_db)
+add_subdirectory(cluster/db)
 
 # api/openapi.yaml is the single description of the HTTP API; the server serves it at
 # GET /v1/openapi.yaml from a header generated here (an edit of the file re-runs this step).
@@ -19,6 +23,23 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPECULA_SCENE_S
 file(READ ${SPECULA_SCENE_SCHEMA_FILE} SPECULA_SCENE_SCHEMA_JSON)
 configure_file(scene_schema_json.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_scene_schema_json.h @ONLY)
 target_include_directories(specula PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# The web page at / (server/ui/): its files compiled in the same way, one header each.
+foreach(ui_file index.html app.js app.css)
+  set(ui_source ${CMAKE_CURRENT_SOURCE_DIR}/ui/${ui_file})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ui_source})
+  file(READ ${ui_source} SPECULA_EMBEDDED_TEXT)
+  string(MAKE_C_IDENTIFIER ${ui_file} ui_id)
+  string(REPLACE "_" ";" ui_words ${ui_id})
+  set(SPECULA_EMBEDDED_SYMBOL kSpeculaUi)
+  foreach(word ${ui_words})
+    string(SUBSTRING ${word} 0 1 first)
+    string(SUBSTRING ${word} 1 -1 rest)
+    string(TOUPPER ${first} first)
+    string(APPEND SPECULA_EMBEDDED_SYMBOL ${first}${rest})
+  endforeach()
+  configure_file(embedded_text.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/specula_ui_${ui_id}.h @ONLY)
+endforeach()
 
 # specula_build_info in /metrics: the version above and the commit, read at configure time
 # (-DSPECULA_COMMIT=... names it where there is no .git, e.g. a Docker build context).

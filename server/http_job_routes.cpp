@@ -1,7 +1,6 @@
 // /v1/jobs: submit, list, status, cancel, delete, image (final or partial), events.
 #include <algorithm>
 
-#include "core/image/image_io.h"
 #include "server/http_routes.h"
 #include "server/http_util.h"
 #include "server/sse.h"
@@ -14,15 +13,12 @@ using api::JobState;
 
 constexpr size_t kMaxIdempotencyKey = 255;
 
-std::shared_ptr<Job> findJob(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
+// The job named by the path, or a 404 sent.
+std::optional<api::JobStatus> findJob(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
   const std::string id = req.matches[1];
-  std::shared_ptr<Job> job = isJobId(id) ? ctx.jobs.find(id) : nullptr;
+  std::optional<api::JobStatus> job = isJobId(id) ? ctx.jobs.status(id) : std::nullopt;
   if (!job) http::sendProblem(res, problems::notFound("no job with id \"" + id + "\""));
   return job;
-}
-
-void sendStatus(RouteContext& ctx, httplib::Response& res, int code, const Job& job) {
-  http::sendJson(res, code, api::toJson(ctx.jobs.status(job)));
 }
 
 void submit(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
@@ -39,22 +35,23 @@ void submit(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
   if (auto* p = std::get_if<api::Problem>(&parsed)) return http::sendProblem(res, *p);
   auto& scene = std::get<http::SceneRequest>(parsed);
   origin.digest = scene.digest;
-  const JobService::Submission sub = ctx.jobs.submit(std::move(scene.scene), origin);
+  const JobBackend::Submission sub = ctx.jobs.submit(std::move(scene.submission), origin);
+  using Admission = JobBackend::Admission;
   switch (sub.admission) {
-    case JobService::Admission::Accepted:
-      res.set_header("Location", "/v1/jobs/" + sub.job->id());
-      return sendStatus(ctx, res, 202, *sub.job);
-    case JobService::Admission::Replayed:
-      res.set_header("Location", "/v1/jobs/" + sub.job->id());
+    case Admission::Accepted:
+      res.set_header("Location", "/v1/jobs/" + sub.job->id);
+      return http::sendJson(res, 202, api::toJson(*sub.job));
+    case Admission::Replayed:
+      res.set_header("Location", "/v1/jobs/" + sub.job->id);
       res.set_header("Idempotent-Replayed", "true");
-      return sendStatus(ctx, res, 200, *sub.job);
-    case JobService::Admission::KeyReused:
-      return http::sendProblem(res, problems::idempotencyKeyReused(sub.job->id()));
-    case JobService::Admission::QueueFull:
+      return http::sendJson(res, 200, api::toJson(*sub.job));
+    case Admission::KeyReused:
+      return http::sendProblem(res, problems::idempotencyKeyReused(sub.job->id));
+    case Admission::QueueFull:
       return http::sendProblem(res, problems::queueFull(ctx.jobs.retryAfterSeconds()));
-    case JobService::Admission::ShuttingDown:
+    case Admission::ShuttingDown:
       return http::sendProblem(res, problems::shuttingDown());
-    case JobService::Admission::StorageFailed:
+    case Admission::StorageFailed:
       return http::sendProblem(res, problems::storageUnavailable(sub.storageError));
   }
 }
@@ -74,51 +71,49 @@ void list(RouteContext& ctx, const httplib::Request& req, httplib::Response& res
 }
 
 void get(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
-  if (auto job = findJob(ctx, req, res)) sendStatus(ctx, res, 200, *job);
+  if (auto job = findJob(ctx, req, res)) http::sendJson(res, 200, api::toJson(*job));
 }
 
 void cancel(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
-  auto job = findJob(ctx, req, res);
-  if (!job) return;
-  if (!ctx.jobs.cancel(job, CancelReason::Client))
-    return http::sendProblem(res, problems::jobFinished(job->id(), api::jobStateName(job->state())));
-  // A running job stops within one tile; its state says canceled once it has.
-  sendStatus(ctx, res, 202, *job);
+  const std::string id = req.matches[1];
+  const JobBackend::Cancel c = isJobId(id) ? ctx.jobs.cancel(id, CancelReason::Client) : JobBackend::Cancel::NotFound;
+  // The status after the request: a running job stops within one tile; its state says canceled once it has.
+  const std::optional<api::JobStatus> s = c == JobBackend::Cancel::NotFound ? std::nullopt : ctx.jobs.status(id);
+  if (!s) return http::sendProblem(res, problems::notFound("no job with id \"" + id + "\""));
+  if (c == JobBackend::Cancel::Finished) return http::sendProblem(res, problems::jobFinished(id, api::jobStateName(s->state)));
+  http::sendJson(res, 202, api::toJson(*s));
 }
 
 void remove(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
-  if (auto job = findJob(ctx, req, res)) {
-    ctx.jobs.remove(job);
-    res.status = 204;
-  }
+  const std::string id = req.matches[1];
+  if (!isJobId(id) || !ctx.jobs.remove(id)) return http::sendProblem(res, problems::notFound("no job with id \"" + id + "\""));
+  res.status = 204;
 }
 
 void image(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
-  auto job = findJob(ctx, req, res);
-  if (!job) return;
   const auto partial = http::queryFlag(req, "partial");
+  const auto job = findJob(ctx, req, res);
+  if (!job) return;
   if (auto* p = std::get_if<api::Problem>(&partial)) return http::sendProblem(res, *p);
-  const api::JobStatus s = ctx.jobs.status(*job);
+  const api::JobStatus& s = *job;
   const std::string state = api::jobStateName(s.state);
   const auto format = http::negotiateImage(req.get_header_value("Accept"), s.format);
   if (s.state == JobState::Succeeded) {
     if (!format || *format != s.format)
       return http::sendProblem(res, problems::notAcceptable(std::string("the image of this job is ") +
                                                             api::imageMediaType(s.format)));
-    const ImageBytes bytes = ctx.jobs.image(*job);
+    const ImageBytes bytes = ctx.jobs.image(s.id);
     if (!bytes) return http::sendProblem(res, problems::internalError("the image of job " + s.id + " is missing"));
     res.set_header("Cache-Control", "private, max-age=31536000, immutable");
     return http::sendImage(res, *bytes, s.format);
   }
   if (s.state == JobState::Running && std::get<bool>(partial)) {
     if (!format) return http::sendProblem(res, problems::notAcceptable("previews are image/png or image/x-exr"));
-    if (const auto film = job->film()) {
-      const ImageSettings& is = job->imageSettings();
-      const auto bytes = encodeImage(film->image(), *format, is.exposure, is.tonemap);
+    if (const auto preview = ctx.jobs.preview(s.id, *format)) {
       res.set_header("Cache-Control", "no-store");
       res.set_header("X-Specula-Partial", "true");
-      res.set_header("X-Specula-Progress", std::to_string(s.progress.fraction));
-      return http::sendImage(res, bytes, *format);
+      res.set_header("X-Specula-Progress", std::to_string(preview->progress));
+      return http::sendImage(res, preview->bytes, *format);
     }
   }
   if (!api::isTerminal(s.state)) return http::sendProblem(res, problems::imageNotReady(s.id, state));
@@ -126,7 +121,7 @@ void image(RouteContext& ctx, const httplib::Request& req, httplib::Response& re
 }
 
 void events(RouteContext& ctx, const httplib::Request& req, httplib::Response& res) {
-  if (auto job = findJob(ctx, req, res)) streamJobEvents(res, std::move(job), ctx.jobs);
+  if (auto job = findJob(ctx, req, res)) streamJobEvents(res, job->id, ctx.jobs);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-// Operations: liveness, readiness, Prometheus metrics, the OpenAPI document, the scene JSON Schema,
-// and an index.
+// Operations: liveness, readiness, Prometheus metrics, the OpenAPI document and the scene JSON
+// Schema.
 #include "server/http_routes.h"
 #include "server/http_util.h"
 #include "specula_openapi_yaml.h"        // generated from api/openapi.yaml at configure time
@@ -9,21 +9,6 @@ namespace specula::server {
 
 std::vector<Route> opsRoutes(RouteContext& ctx) {
   std::vector<Route> routes;
-  routes.push_back({"GET", "/", "/",
-                    [](const httplib::Request&, httplib::Response& res) {
-                      http::sendJson(res, 200,
-                                     {{"name", "specula"},
-                                      {"links",
-                                       {{"jobs", "/v1/jobs"},
-                                        {"render", "/v1/render"},
-                                        {"openapi", "/v1/openapi.yaml"},
-                                        {"scene_schema", "/v1/scene.schema.json"},
-                                        {"metrics", "/metrics"},
-                                        {"validate", "/v1/validate"},
-                                        {"live", "/livez"},
-                                        {"ready", "/readyz"}}}});
-                    },
-                    true});
   // Liveness: /livez (the Kubernetes name) and /healthz answer the same.
   for (const char* path : {"/livez", "/healthz"})
     routes.push_back({"GET", path, path,
@@ -34,6 +19,8 @@ std::vector<Route> opsRoutes(RouteContext& ctx) {
   routes.push_back({"GET", "/readyz", "/readyz",
                     [&ctx](const httplib::Request&, httplib::Response& res) {
                       if (!ctx.jobs.accepting()) return http::sendProblem(res, api::problems::shuttingDown());
+                      std::string why;
+                      if (!ctx.jobs.ready(why)) return http::sendProblem(res, api::problems::backendUnavailable(why));
                       http::sendJson(res, 200, {{"status", "ready"}});
                     },
                     true});

@@ -1,9 +1,10 @@
 // POST /v1/render: the synchronous render. The job goes through the same queue as any other (the
 // limits and the worker pool apply, and it is listed under /v1/jobs); the handler waits for it and
 // answers with the image. A client that hangs up cancels its job.
+#include <thread>
+
 #include "server/http_routes.h"
 #include "server/http_util.h"
-#include "server/peer_socket.h"
 
 namespace specula::server {
 namespace {
@@ -13,11 +14,13 @@ using api::JobState;
 
 constexpr auto kPoll = std::chrono::milliseconds(100);
 
-void answer(RouteContext& ctx, httplib::Response& res, const Job& job) {
-  const api::JobStatus s = ctx.jobs.status(job);
+void answer(RouteContext& ctx, httplib::Response& res, const std::string& id) {
+  const std::optional<api::JobStatus> status = ctx.jobs.status(id);
+  if (!status) return http::sendProblem(res, problems::internalError("job " + id + " was removed before it finished"));
+  const api::JobStatus& s = *status;
   res.set_header("X-Specula-Job-Id", s.id);
   if (s.state == JobState::Succeeded) {
-    const ImageBytes bytes = ctx.jobs.image(job);
+    const ImageBytes bytes = ctx.jobs.image(id);
     if (!bytes) return http::sendProblem(res, problems::internalError("the image of job " + s.id + " is missing"));
     res.set_header("Content-Location", "/v1/jobs/" + s.id + "/image");
     res.set_header("X-Specula-Render-Status", s.result->renderStatus);
@@ -39,26 +42,38 @@ void render(RouteContext& ctx, const httplib::Request& req, httplib::Response& r
   auto parsed = http::readSceneRequest(req, ctx.config);
   if (auto* p = std::get_if<api::Problem>(&parsed)) return http::sendProblem(res, *p);
   auto& request = std::get<http::SceneRequest>(parsed);
-  const auto format = http::negotiateImage(req.get_header_value("Accept"), request.scene.image.format);
+  SceneDesc& scene = request.submission.scene;
+  const auto format = http::negotiateImage(req.get_header_value("Accept"), scene.image.format);
   if (!format) return http::sendProblem(res, problems::notAcceptable("renders are image/png or image/x-exr"));
-  request.scene.image.format = *format;
+  scene.image.format = *format;
 
-  const JobService::Submission sub = ctx.jobs.submit(std::move(request.scene), JobOrigin{std::nullopt, request.digest});
-  if (sub.admission == JobService::Admission::QueueFull)
+  using Admission = JobBackend::Admission;
+  const JobBackend::Submission sub = ctx.jobs.submit(std::move(request.submission), JobOrigin{std::nullopt, request.digest});
+  if (sub.admission == Admission::QueueFull)
     return http::sendProblem(res, problems::queueFull(ctx.jobs.retryAfterSeconds()));
-  if (sub.admission == JobService::Admission::StorageFailed)
+  if (sub.admission == Admission::StorageFailed)
     return http::sendProblem(res, problems::storageUnavailable(sub.storageError));
-  if (sub.admission != JobService::Admission::Accepted) return http::sendProblem(res, problems::shuttingDown());
+  if (sub.admission != Admission::Accepted) return http::sendProblem(res, problems::shuttingDown());
 
-  const PeerWatch peer(req);
-  while (!sub.job->waitFinished(kPoll)) {
-    if (peer.closed()) {
-      ctx.jobs.cancel(sub.job, CancelReason::ClientDisconnected);
+  const std::string id = sub.job->id;
+  // A backend that cannot answer for a while (the cluster's database restarting) does not end the
+  // wait: the job goes on, and so does the client's request.
+  const auto finished = [&] {
+    try {
+      return ctx.jobs.waitFinished(id, kPoll);
+    } catch (const BackendUnavailable&) {
+      std::this_thread::sleep_for(kPoll);
+      return false;
+    }
+  };
+  while (!finished()) {
+    if (req.is_connection_closed()) {
+      ctx.jobs.cancel(id, CancelReason::ClientDisconnected);
       res.status = 499;  // nginx's "client closed request", for the access log; nobody reads it
       return;
     }
   }
-  answer(ctx, res, *sub.job);
+  answer(ctx, res, id);
 }
 
 // POST /v1/validate: the same checks as a render request (content type, size, every rule of the

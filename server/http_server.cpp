@@ -12,8 +12,8 @@
 #include "server/access_log.h"
 #include "server/http_util.h"
 #include "server/log_line.h"
-#include "server/peer_socket.h"
 #include "server/request_framing.h"
+#include "server/request_head.h"
 #include "server/request_id.h"
 #include "server/request_timer.h"
 
@@ -23,7 +23,7 @@ namespace {
 namespace problems = api::problems;
 
 // Set while handling a request whose connection must end after its response; the logger, which
-// httplib calls on the same thread once the response is written, acts on it.
+// httplib calls on the same thread once the response is written, hands it to the connection loop.
 thread_local bool tCloseAfterResponse = false;
 
 struct RouteMatcher {
@@ -60,7 +60,7 @@ std::string jobIdOf(const httplib::Response& res, std::string pathId) {
   return pathId;
 }
 
-// httplib 0.11 reads the body of a POST without Content-Length until the peer closes, so
+// httplib reads the body of a POST without Content-Length until the peer closes, so
 // `curl -X POST .../cancel` would wait out the read timeout and get 400; and it applies no size
 // limit to a chunked body. Here a request without Content-Length or Transfer-Encoding has no body
 // (RFC 9112, 6.3), and a body over the limit, chunked or not, is answered with 413. The excess is
@@ -140,20 +140,67 @@ api::Problem problemForBareError(const httplib::Request& req, int status, const 
     case 404: return problems::notFound("no route for " + req.method + " " + req.path);
     case 405: return problems::methodNotAllowed(req.method, "");
     case 413: return problems::payloadTooLarge(config.maxBodyBytes);
-    case 414: return problems::uriTooLong();
+    case 408: return problems::requestTimeout(config.headTimeoutS, config.bodyTimeoutS);
+    case 414: return problems::uriTooLong(kMaxRequestLine);
     case 416: return problems::rangeNotSatisfiable();
-    case 431: return problems::headersTooLarge(kMaxHeaderFields, kMaxHeaderBytes);
+    case 431: return problems::headersTooLarge(kMaxHeaderFields, kMaxHeaderLine, kMaxHeaderBytes);
     case 500: return problems::internalError("the request could not be answered");
     case 503: return problems::serviceUnavailable();
     default: return problems::otherError(status);
   }
 }
 
+// The checks before routing: 405 for a method the path lacks, framing, CORS preflight, 404 for an
+// unknown method on an unknown path, the bearer token. Handled: `res` is the answer.
+httplib::Server::HandlerResponse screenRequest(const RouteMatcher& matcher, const cli::ServeConfig& config,
+                                               const httplib::Request& req, httplib::Response& res) {
+  const Route* route = matcher.find(req.path);
+  // A method the path does not have is a 405 before anything about the request's framing (a GET
+  // with a body on a POST-only path): its body is not read, so nothing can follow it.
+  if (route && req.method != "OPTIONS" && !allows(matcher.allow.at(route->pattern), req.method)) {
+    http::sendProblem(res, problems::methodNotAllowed(req.method, matcher.allow.at(route->pattern)));
+    return httplib::Server::HandlerResponse::Handled;
+  }
+  if (auto problem = framingProblem(req, config.maxBodyBytes)) {
+    // The body, if any, cannot be told from a next request: the connection ends after the answer.
+    http::sendProblem(res, *problem);
+    if (req.get_header_value("Connection") != "close") res.set_header("Connection", "close");
+    tCloseAfterResponse = true;
+    return httplib::Server::HandlerResponse::Handled;
+  }
+  if (!config.corsOrigin.empty()) {
+    setCorsHeaders(res, config.corsOrigin);
+    if (req.method == "OPTIONS") {  // preflight: answered before auth, as browsers send no token
+      res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE, OPTIONS");
+      res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Accept, Idempotency-Key");
+      res.set_header("Access-Control-Max-Age", "600");
+      res.status = 204;
+      return httplib::Server::HandlerResponse::Handled;
+    }
+  }
+  // OPTIONS outside a CORS preflight (httplib has no handlers for it) on an unknown path: 404,
+  // as for every other method there.
+  if (!route && !kRoutedMethods.count(req.method) && isHttp1Target(req.version, req.path)) {
+    http::sendProblem(res, problems::notFound("no route for " + req.method + " " + req.path));
+    return httplib::Server::HandlerResponse::Handled;
+  }
+  // On a known path: 405 with Allow, as for the others.
+  if (route && !kRoutedMethods.count(req.method)) {
+    http::sendProblem(res, problems::methodNotAllowed(req.method, matcher.allow.at(route->pattern)));
+    return httplib::Server::HandlerResponse::Handled;
+  }
+  if (!config.apiToken.empty() && !(route && route->open) && !http::bearerMatches(req, config.apiToken)) {
+    http::sendProblem(res, problems::unauthorized());
+    return httplib::Server::HandlerResponse::Handled;
+  }
+  return httplib::Server::HandlerResponse::Unhandled;
+}
+
 }  // namespace
 
-void configureServer(httplib::Server& svr, RouteContext& ctx) {
+void configureServer(GuardedServer& svr, RouteContext& ctx) {
   auto matcher = std::make_shared<RouteMatcher>();
-  for (auto* group : {&jobRoutes, &renderRoutes, &opsRoutes})
+  for (auto* group : {&jobRoutes, &renderRoutes, &opsRoutes, &uiRoutes})
     for (Route& r : (*group)(ctx)) matcher->routes.push_back(std::move(r));
   const cli::ServeConfig& config = ctx.config;
   std::set<std::string> seen;
@@ -167,58 +214,15 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
     markRequestStart();
     assignRequestId(req, res);
     tCloseAfterResponse = false;  // should a response before this one have gone unlogged
-    const Route* route = matcher->find(req.path);
-    // A method the path does not have is a 405 before anything about the request's framing (a GET
-    // with a body on a POST-only path): its body is not read, so nothing can follow it.
-    if (route && req.method != "OPTIONS" && !allows(matcher->allow.at(route->pattern), req.method)) {
-      http::sendProblem(res, problems::methodNotAllowed(req.method, matcher->allow.at(route->pattern)));
-      if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
-        res.set_header("Connection", "close");
-        tCloseAfterResponse = true;
-      }
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    if (auto problem = framingProblem(req, config.maxBodyBytes)) {
-      // The body, if any, cannot be told from a next request: the connection ends after the answer.
-      http::sendProblem(res, *problem);
-      if (req.get_header_value("Connection") != "close") res.set_header("Connection", "close");
+    const auto handled = screenRequest(*matcher, config, req, res);
+    // Answered before its body was read: were the connection kept, the body would be parsed as the
+    // next request.
+    if (handled == httplib::Server::HandlerResponse::Handled &&
+        (req.has_header("Content-Length") || req.has_header("Transfer-Encoding"))) {
+      if (!res.has_header("Connection")) res.set_header("Connection", "close");
       tCloseAfterResponse = true;
-      return httplib::Server::HandlerResponse::Handled;
     }
-    if (!config.corsOrigin.empty()) {
-      setCorsHeaders(res, config.corsOrigin);
-      if (req.method == "OPTIONS") {  // preflight: answered before auth, as browsers send no token
-        res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE, OPTIONS");
-        res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Accept, Idempotency-Key");
-        res.set_header("Access-Control-Max-Age", "600");
-        res.status = 204;
-        return httplib::Server::HandlerResponse::Handled;
-      }
-    }
-    // OPTIONS outside a CORS preflight (httplib has no handlers for it) on an unknown path: 404,
-    // as for every other method there.
-    if (!route && !kRoutedMethods.count(req.method) && isHttp1Target(req.version, req.path)) {
-      http::sendProblem(res, problems::notFound("no route for " + req.method + " " + req.path));
-      if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
-        res.set_header("Connection", "close");
-        tCloseAfterResponse = true;
-      }
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    // On a known path: 405 with Allow, as for the others.
-    if (route && !kRoutedMethods.count(req.method)) {
-      http::sendProblem(res, problems::methodNotAllowed(req.method, matcher->allow.at(route->pattern)));
-      if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
-        res.set_header("Connection", "close");  // its body is not read: nothing can follow it
-        tCloseAfterResponse = true;
-      }
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    if (!config.apiToken.empty() && !(route && route->open) && !http::bearerMatches(req, config.apiToken)) {
-      http::sendProblem(res, problems::unauthorized());
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    return httplib::Server::HandlerResponse::Unhandled;
+    return handled;
   });
   svr.set_error_handler([matcher, &config](const httplib::Request& req, httplib::Response& res) {
     assignRequestId(req, res);  // httplib's own 400, 414 and 416 come before the pre-routing handler
@@ -234,18 +238,22 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
         http::sendProblem(res, problems::notFound("no route for " + req.method + " " + path));
       }
       tCloseAfterResponse = true;  // its header lines were never read
-      return;
-    }
-    if (res.body.empty() && !res.content_length_) {
+    } else if (res.body.empty() && !res.content_length_) {
+      // A body that did not arrive by its deadline: httplib's read failed, and it says 400.
+      if (res.status == 400 && requestTimedOut()) res.status = 408;
       http::sendProblem(res, problemForBareError(req, res.status, config));
       // httplib's own 400 and 414: a request it could not parse or read; the stream is lost.
-      if (res.status == 400 || res.status == 414) tCloseAfterResponse = true;
+      if (res.status == 400 || res.status == 408 || res.status == 414) tCloseAfterResponse = true;
     }
+    if (tCloseAfterResponse) res.set_header("Connection", "close");
   });
   svr.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "unknown error";
     try {
       std::rethrow_exception(ep);
+    } catch (const BackendUnavailable& e) {  // the cluster's database is out of reach: try again later
+      writeLog("backend unavailable", {{"request_id", assignRequestId(req, res)}, {"path", req.path}, {"error", e.what()}});
+      return http::sendProblem(res, problems::backendUnavailable(e.what()));
     } catch (const std::exception& e) {
       what = e.what();
     } catch (...) {
@@ -270,19 +278,45 @@ void configureServer(httplib::Server& svr, RouteContext& ctx) {
     r.jobId = jobIdOf(res, pathId);
     ctx.metrics.countRequest(r.route, methodLabel(r.method), r.status, seconds);
     logAccess(r);
-    // The logger runs after the response is written (a closed read side would stop httplib from
-    // writing it): the keep-alive loop now reads end-of-stream and closes the connection.
-    if (tCloseAfterResponse) PeerWatch(req).stopReading();
+    if (tCloseAfterResponse) closeConnectionAfterResponse();
     tCloseAfterResponse = false;
   });
 
   svr.set_payload_max_length(config.maxBodyBytes);
-  svr.set_keep_alive_max_count(100);
-  // httplib 0.11 notices a stop only between requests: an idle keep-alive connection holds the
-  // exit back by up to this long.
-  svr.set_keep_alive_timeout(2);
-  const int threads = config.httpThreads;
-  svr.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
+  svr.rejectionResponse = [&ctx](Rejection why, const std::string& remote) {
+    const cli::ServeConfig& config = ctx.config;
+    httplib::Request req;
+    req.remote_addr = remote;
+    httplib::Response res;
+    assignRequestId(req, res);
+    switch (why) {
+      case Rejection::requestLineTooLong: http::sendProblem(res, problems::uriTooLong(kMaxRequestLine)); break;
+      case Rejection::headTooLarge:
+        http::sendProblem(res, problems::headersTooLarge(kMaxHeaderFields, kMaxHeaderLine, kMaxHeaderBytes));
+        break;
+      case Rejection::bareLineFeed:
+        http::sendProblem(res, problems::invalidParameter("every line of a request head must end in CRLF"));
+        break;
+      case Rejection::headTimeout:
+        http::sendProblem(res, problems::requestTimeout(config.headTimeoutS, config.bodyTimeoutS));
+        break;
+      case Rejection::tooManyConnections: http::sendProblem(res, problems::tooManyConnections(config.maxConnections)); break;
+    }
+    if (!config.corsOrigin.empty()) setCorsHeaders(res, config.corsOrigin);
+    AccessRecord r;
+    r.time = std::chrono::system_clock::now();
+    r.requestId = res.get_header_value(kRequestIdHeader);
+    r.route = "unmatched";
+    r.status = res.status;
+    r.bytes = res.body.size();
+    r.remote = remote;
+    ctx.metrics.countRequest(r.route, "other", r.status, 0);
+    logAccess(r);
+    std::string out = "HTTP/1.1 " + std::to_string(res.status) + " " + httplib::status_message(res.status) + "\r\n";
+    for (const auto& [name, value] : res.headers) out += name + ": " + value + "\r\n";
+    out += "Content-Length: " + std::to_string(res.body.size()) + "\r\nConnection: close\r\n\r\n" + res.body;
+    return out;
+  };
 }
 
 }  // namespace specula::server

@@ -1,5 +1,7 @@
 #include "server/http_util.h"
 
+#include "api/asset_file.h"
+
 #include <algorithm>
 #include <cctype>
 #include <climits>
@@ -103,26 +105,41 @@ std::variant<bool, api::Problem> queryFlag(const httplib::Request& req, const ch
                                          "\" must be 1, true, 0 or false, got \"" + v + "\"");
 }
 
+api::LoadOptions sceneLoadOptions(const cli::ServeConfig& config) {
+  api::LoadOptions options;
+  options.assetRoot = config.assetsDir;
+  options.limits = config.limits;
+  options.limits.maxPixels = LLONG_MAX;
+  return options;
+}
+
 std::variant<SceneRequest, api::Problem> readSceneRequest(const httplib::Request& req, const cli::ServeConfig& config) {
   const std::string type = req.get_header_value("Content-Type");
   if (lower(trim(type.substr(0, type.find(';')))) != "application/json")
     return api::problems::unsupportedMediaType(type);
 
-  api::LoadOptions options;
-  options.assetRoot = config.assetsDir;
-  options.limits = config.limits;
-  // The pixel limit is checked below, so that it can answer 413 rather than 400.
-  options.limits.maxPixels = LLONG_MAX;
+  api::LoadOptions options = sceneLoadOptions(config);
   SceneRequest out;
+  if (!config.clusterUrl.empty()) {
+    // The replicas that render the job read its files from the database, as read here.
+    auto& assets = out.submission.assets;
+    options.readAsset = [root = config.assetsDir, &assets](const std::string& name, long long maxBytes)
+        -> std::variant<std::vector<unsigned char>, std::string> {
+      auto bytes = api::readAssetFile(root, name, maxBytes);
+      if (auto* b = std::get_if<std::vector<unsigned char>>(&bytes)) assets.emplace_back(name, *b);
+      return bytes;
+    };
+    out.submission.body = req.body;
+  }
   try {
-    out.scene = api::parseSceneText(req.body, options);
+    out.submission.scene = api::parseSceneText(req.body, options);
   } catch (const api::SceneError& e) {
     if (!nlohmann::json::accept(req.body)) return api::problems::invalidJson(e);
     return api::problems::invalidScene(e);
   } catch (const std::exception& e) {
     return api::problems::invalidScene(api::SceneError(std::vector<api::SceneIssue>{{"", e.what()}}));
   }
-  const long long pixels = (long long)out.scene.image.width * out.scene.image.height;
+  const long long pixels = (long long)out.submission.scene.image.width * out.submission.scene.image.height;
   if (pixels > config.limits.maxPixels) return api::problems::imageTooLarge(pixels, config.limits.maxPixels);
   out.digest = digestBody(req.body);
   return out;

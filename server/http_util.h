@@ -13,6 +13,7 @@
 #include "api/problem.h"
 #include "core/scene/scene_desc.h"
 #include "server/body_digest.h"
+#include "server/job_backend.h"
 #include "server/serve_config.h"
 
 namespace specula::server::http {
@@ -33,11 +34,15 @@ std::optional<ImageFormat> negotiateImage(const std::string& accept, ImageFormat
 std::variant<bool, api::Problem> queryFlag(const httplib::Request& req, const char* name);
 
 struct SceneRequest {
-  SceneDesc scene;
+  SceneSubmission submission;
   BodyDigest digest;  // of the body, for Idempotency-Key replays
 };
+// How the server parses a scene: its asset folder and limits (the pixel limit is checked apart,
+// to answer 413 rather than 400).
+api::LoadOptions sceneLoadOptions(const cli::ServeConfig& config);
 // Content-Type must be application/json (415); the body must parse (400 invalid-json) and be a
 // valid scene under the configured limits (400 invalid-scene with pointers, 413 image-too-large).
+// In cluster mode the submission also keeps the body and the files the scene named, as read.
 std::variant<SceneRequest, api::Problem> readSceneRequest(const httplib::Request& req, const cli::ServeConfig& config);
 
 }  // namespace specula::server::http

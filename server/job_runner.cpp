@@ -3,7 +3,7 @@
 #include <chrono>
 #include <exception>
 
-#include "core/embree/embree_device.h"
+#include "core/embree/embree_errors.h"
 #include "core/image/image_io.h"
 #include "core/scene/prepared_scene.h"
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/image/image_io.h"
 #include "server/queue_forecast.h"
 
 namespace specula::server {
@@ -24,16 +25,23 @@ JobService::JobService(ServiceSettings settings, Metrics& metrics)
 
 JobService::~JobService() { shutdown(0); }
 
-JobService::Submission JobService::submit(SceneDesc scene, JobOrigin origin) {
-  auto job = std::make_shared<Job>(newJobId(), origin, std::move(scene), unixNow());
+JobService::Submission JobService::submit(SceneSubmission submission, JobOrigin origin) {
+  auto job = std::make_shared<Job>(newJobId(), origin, std::move(submission.scene), unixNow());
+  // An earlier job with this Idempotency-Key: replayed when the body is the same. Under mutex_.
+  const auto earlierLocked = [&]() -> std::optional<std::pair<Admission, std::shared_ptr<Job>>> {
+    if (!origin.idempotencyKey) return std::nullopt;
+    const auto k = keys_.find(*origin.idempotencyKey);
+    if (k == keys_.end()) return std::nullopt;
+    const std::shared_ptr<Job>& earlier = jobs_.at(k->second);
+    return std::make_pair(sameBody(earlier->origin().digest, origin.digest) ? Admission::Replayed : Admission::KeyReused,
+                          earlier);
+  };
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!accepting_) return {Admission::ShuttingDown, nullptr};
-    if (origin.idempotencyKey) {
-      if (const auto k = keys_.find(*origin.idempotencyKey); k != keys_.end()) {
-        const auto& earlier = jobs_.at(k->second);
-        return {sameBody(earlier->origin().digest, origin.digest) ? Admission::Replayed : Admission::KeyReused, earlier};
-      }
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!accepting_) return {Admission::ShuttingDown, std::nullopt};
+    if (auto earlier = earlierLocked()) {
+      lock.unlock();
+      return {earlier->first, statusOf(*earlier->second)};
     }
   }
   // The marker goes down before a worker can see the job (a crash from here on is "interrupted").
@@ -42,26 +50,26 @@ JobService::Submission JobService::submit(SceneDesc scene, JobOrigin origin) {
   } catch (const std::exception& e) {  // disk full, EFBIG, EIO: refuse the job rather than lose it later
     std::fprintf(stderr, "specula serve: cannot record a new job: %s\n", e.what());
     metrics_.countStorageError();
-    return {Admission::StorageFailed, nullptr, e.what()};
+    return {Admission::StorageFailed, std::nullopt, e.what()};
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  Admission admission = Admission::Accepted;
-  if (origin.idempotencyKey && keys_.count(*origin.idempotencyKey)) {
-    // Another request with this key won the race while the marker was written.
-    const auto& earlier = jobs_.at(keys_.at(*origin.idempotencyKey));
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (auto earlier = earlierLocked()) {  // another request with this key won the race meanwhile
     store_.remove(job->id());
-    return {sameBody(earlier->origin().digest, origin.digest) ? Admission::Replayed : Admission::KeyReused, earlier};
+    lock.unlock();
+    return {earlier->first, statusOf(*earlier->second)};
   }
+  Admission admission = Admission::Accepted;
   if (!accepting_) admission = Admission::ShuttingDown;
   else if (auto pushed = queue_->push(job); pushed != JobQueue::Push::Accepted)
     admission = pushed == JobQueue::Push::Full ? Admission::QueueFull : Admission::ShuttingDown;
   if (admission != Admission::Accepted) {
     store_.remove(job->id());
-    return {admission, nullptr};
+    return {admission, std::nullopt};
   }
   jobs_[job->id()] = job;
   if (origin.idempotencyKey) keys_[*origin.idempotencyKey] = job->id();
-  return {Admission::Accepted, job};
+  lock.unlock();
+  return {Admission::Accepted, statusOf(*job)};
 }
 
 std::shared_ptr<Job> JobService::find(const std::string& id) const {
@@ -77,14 +85,14 @@ std::vector<api::JobStatus> JobService::list() const {
     for (const auto& [id, job] : jobs_) jobs.push_back(job);
   }
   std::vector<api::JobStatus> out;
-  for (const auto& job : jobs) out.push_back(status(*job));
+  for (const auto& job : jobs) out.push_back(statusOf(*job));
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
     return a.createdAt != b.createdAt ? a.createdAt < b.createdAt : a.id < b.id;
   });
   return out;
 }
 
-api::JobStatus JobService::status(const Job& job) const {
+api::JobStatus JobService::statusOf(const Job& job) const {
   api::JobStatus s = job.status();
   if (s.state == JobState::Queued) {
     s.queuePosition = queue_->position(job);
@@ -120,7 +128,33 @@ std::optional<double> JobService::queueEta(const Job& job) const {
   return queueStartEta(settings_.workers, runningLeft, aheadS);
 }
 
-bool JobService::cancel(const std::shared_ptr<Job>& job, CancelReason why) {
+std::optional<api::JobStatus> JobService::status(const std::string& id) const {
+  const auto job = find(id);
+  if (!job) return std::nullopt;
+  return statusOf(*job);
+}
+
+JobBackend::Cancel JobService::cancel(const std::string& id, CancelReason why) {
+  const auto job = find(id);
+  if (!job) return Cancel::NotFound;
+  return cancelJob(job, why) ? Cancel::Requested : Cancel::Finished;
+}
+
+bool JobService::waitFinished(const std::string& id, std::chrono::milliseconds timeout) const {
+  const auto job = find(id);
+  return !job || job->waitFinished(timeout);
+}
+
+std::optional<JobBackend::Preview> JobService::preview(const std::string& id, ImageFormat format) const {
+  const auto job = find(id);
+  if (!job) return std::nullopt;
+  const auto film = job->film();
+  if (!film) return std::nullopt;
+  const ImageSettings& is = job->imageSettings();
+  return Preview{encodeImage(film->image(), format, is.exposure, is.tonemap), job->status().progress.fraction};
+}
+
+bool JobService::cancelJob(const std::shared_ptr<Job>& job, CancelReason why) {
   if (!job->requestCancel(why)) return false;
   // Still waiting: no worker will see it, so it ends here. Running: the renderer stops within a tile.
   if (queue_->remove(*job)) complete(job, canceledOutcome(why));
@@ -135,19 +169,24 @@ void JobService::forgetLocked(const Job& job) {
   }
 }
 
-void JobService::remove(const std::shared_ptr<Job>& job) {
+bool JobService::remove(const std::string& id) {
+  const auto job = find(id);
+  if (!job) return false;
   {
     std::lock_guard<std::mutex> storeLock(storeMutex_);
     std::lock_guard<std::mutex> lock(mutex_);
     forgetLocked(*job);
     store_.remove(job->id());
   }
-  cancel(job, CancelReason::Client);  // a running one finishes unsaved: complete() sees it is forgotten
+  cancelJob(job, CancelReason::Client);  // a running one finishes unsaved: complete() sees it is forgotten
+  return true;
 }
 
-ImageBytes JobService::image(const Job& job) const {
-  if (ImageBytes bytes = job.image()) return bytes;
-  const api::JobStatus s = job.status();
+ImageBytes JobService::image(const std::string& id) const {
+  const auto job = find(id);
+  if (!job) return nullptr;
+  if (ImageBytes bytes = job->image()) return bytes;
+  const api::JobStatus s = job->status();
   if (s.state != JobState::Succeeded) return nullptr;
   auto bytes = store_.readImage(s.id, s.format);
   return bytes ? std::make_shared<const std::vector<unsigned char>>(std::move(*bytes)) : nullptr;

@@ -1,7 +1,8 @@
 #pragma once
-// The jobs of one server: admission (queue bound, Idempotency-Key replays, shutdown), lookup,
-// cancel, removal, expiry of finished jobs after keepFinishedS, persistence through the store,
-// and the graceful drain on SIGTERM. HTTP handlers call this; workers render.
+// The jobs of one server process (the default, no database): admission (queue bound,
+// Idempotency-Key replays, shutdown), lookup, cancel, removal, expiry of finished jobs after
+// keepFinishedS, persistence through the store, and the graceful drain on SIGTERM. HTTP handlers
+// call it through JobBackend; workers render.
 #include <condition_variable>
 #include <filesystem>
 #include <functional>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "server/job.h"
+#include "server/job_backend.h"
 #include "server/job_queue.h"
 #include "server/job_runner.h"
 #include "server/job_store.h"
@@ -29,37 +31,35 @@ struct ServiceSettings {
   std::filesystem::path dataDir;
 };
 
-class JobService {
+class JobService : public JobBackend {
  public:
-  enum class Admission { Accepted, Replayed, KeyReused, QueueFull, ShuttingDown, StorageFailed };
-  struct Submission {
-    Admission admission;
-    std::shared_ptr<Job> job;  // the new job, or the earlier one for Replayed / KeyReused
-    std::string storageError = {};  // StorageFailed: why the job could not be recorded
-  };
-
   JobService(ServiceSettings settings, Metrics& metrics);  // reloads stored jobs; throws if the store fails
-  ~JobService();
+  ~JobService() override;
 
-  Submission submit(SceneDesc scene, JobOrigin origin);
+  // JobBackend
+  Submission submit(SceneSubmission scene, JobOrigin origin) override;
+  std::optional<api::JobStatus> status(const std::string& id) const override;
+  std::vector<api::JobStatus> list() const override;
+  Cancel cancel(const std::string& id, CancelReason why) override;
+  bool remove(const std::string& id) override;
+  ImageBytes image(const std::string& id) const override;
+  std::optional<Preview> preview(const std::string& id, ImageFormat format) const override;
+  bool waitFinished(const std::string& id, std::chrono::milliseconds timeout) const override;
+  bool accepting() const override;
+  bool ready(std::string&) const override { return true; }
+  int retryAfterSeconds() const override;
+  Metrics::Gauges gauges() const override;
+  // Cancels the waiting jobs at once, lets the running ones finish within the grace, cancels the
+  // rest; all of them end as canceled with reason "shutdown".
+  void shutdown(double graceS, const std::function<bool()>& hurry = nullptr) override;
+
+  private:
   std::shared_ptr<Job> find(const std::string& id) const;
-  std::vector<api::JobStatus> list() const;  // oldest first
   // With the queue position and, for a queued job, when it is expected to start (queue_forecast.h:
   // the running jobs' ETAs, and for the jobs ahead their planned samples at the cost per sample of
   // the jobs finished lately, plus their fixed cost).
-  api::JobStatus status(const Job& job) const;
-  bool cancel(const std::shared_ptr<Job>& job, CancelReason why);  // false: it had already finished
-  void remove(const std::shared_ptr<Job>& job);  // cancel if needed, forget, delete its files
-  ImageBytes image(const Job& job) const;  // the finished image (memory or store); null if none
-  bool accepting() const;
-  int retryAfterSeconds() const;  // a guess at when the queue has room again
-  Metrics::Gauges gauges() const;
-
-  // Refuse new jobs, cancel the waiting ones, let the running ones finish until `graceS` has
-  // passed (or `hurry()` says so), cancel what is left, stop the workers.
-  void shutdown(double graceS, const std::function<bool()>& hurry = nullptr);
-
- private:
+  api::JobStatus statusOf(const Job& job) const;
+  bool cancelJob(const std::shared_ptr<Job>& job, CancelReason why);  // false: it had already finished
   void work(const std::shared_ptr<Job>& job);
   void complete(const std::shared_ptr<Job>& job, JobOutcome outcome);
   void forgetLocked(const Job& job);  // under mutex_

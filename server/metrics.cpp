@@ -118,6 +118,24 @@ std::string Metrics::exposition(const Gauges& g) const {
   o << "specula_rays_traced_total " << rays_ << '\n';
   header(o, "specula_storage_errors_total", "counter", "Writes to --data-dir that failed (job kept in memory).");
   o << "specula_storage_errors_total " << storageErrors_ << '\n';
+  if (const auto& c = g.cluster) {
+    const std::pair<const char*, std::pair<uint64_t, const char*>> counters[] = {
+        {"specula_cluster_pieces_claimed_total", {c->claimed, "Pieces this replica claimed."}},
+        {"specula_cluster_pieces_retried_total", {c->retried, "Claims of a piece that had been claimed before."}},
+        {"specula_cluster_lease_expiries_total", {c->leaseExpiries, "Claims taken over from an expired lease."}},
+        {"specula_cluster_pieces_committed_total", {c->committed, "Pieces this replica rendered and committed."}},
+        {"specula_cluster_commits_refused_stale_total",
+         {c->refusedStale, "Commits refused because the claim had passed to another replica or the job ended."}},
+        {"specula_cluster_merges_total", {c->merged, "Frames this replica merged from their pieces."}},
+        {"specula_cluster_database_errors_total", {c->databaseErrors, "Failed calls to the cluster's database."}},
+    };
+    for (const auto& [name, value] : counters) {
+      header(o, name, "counter", value.second);
+      o << name << ' ' << value.first << '\n';
+    }
+    header(o, "specula_cluster_database_up", "gauge", "1 when the cluster's database answers this replica.");
+    o << "specula_cluster_database_up " << (c->databaseReady ? 1 : 0) << '\n';
+  }
   header(o, "specula_render_duration_seconds", "histogram", "Wall seconds per finished render.");
   renderDurations_.write(o, "specula_render_duration_seconds", "");
   header(o, "specula_http_requests_total", "counter", "HTTP requests answered, by route pattern, method and status.");

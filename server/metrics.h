@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -18,11 +19,18 @@ namespace specula::server {
 
 class Metrics {
  public:
+  // A cluster replica's own counts (server/cluster/cluster_counters.h).
+  struct ClusterFigures {
+    uint64_t claimed = 0, retried = 0, leaseExpiries = 0, committed = 0, refusedStale = 0, merged = 0,
+             databaseErrors = 0;
+    bool databaseReady = false;
+  };
   struct Gauges {
-    std::map<api::JobState, int> jobs;  // jobs held, by state
+    std::map<api::JobState, int> jobs;  // jobs held, by state (a cluster: in the whole cluster)
     int queueDepth = 0;                 // waiting for a worker
-    int running = 0;
+    int running = 0;                    // a cluster replica: pieces in flight here
     int workers = 0;
+    std::optional<ClusterFigures> cluster;  // cluster mode only
   };
 
   // route: the pattern, e.g. /v1/jobs/{id}; seconds: from routing to the response written.

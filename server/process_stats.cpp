@@ -4,6 +4,8 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <ctime>
+
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -67,6 +69,10 @@ std::optional<ProcessStats> readProcessStats() {
   if (!parseProcStat(readAll("/proc/self/stat"), double(sysconf(_SC_CLK_TCK)), double(sysconf(_SC_PAGESIZE)),
                      bootTime(), s))
     return std::nullopt;
+  // The kernel's exact CPU time rather than /proc's clock ticks (10 ms: a process that has served a
+  // few requests would report 0).
+  timespec cpu{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu) == 0) s.cpuSeconds = double(cpu.tv_sec) + cpu.tv_nsec * 1e-9;
   s.openFds = countOpenFds();
   rlimit limit{};
   if (getrlimit(RLIMIT_NOFILE, &limit) == 0) s.maxFds = double(limit.rlim_cur);

@@ -24,15 +24,10 @@ bool allDigits(const std::string& s) {
 }  // namespace
 
 std::optional<api::Problem> framingProblem(const httplib::Request& req, size_t maxBodyBytes) {
-  size_t bytes = 0;
-  for (const auto& [name, value] : req.headers) bytes += name.size() + value.size();
-  if (req.headers.size() > kMaxHeaderFields || bytes > kMaxHeaderBytes)
-    return problems::headersTooLarge(kMaxHeaderFields, kMaxHeaderBytes);
-
   const size_t lengths = req.get_header_value_count("Content-Length");
   const std::string length = trimmedLower(req.get_header_value("Content-Length"));
   for (size_t i = 0; i < lengths; ++i) {
-    const std::string v = trimmedLower(req.get_header_value("Content-Length", i));
+    const std::string v = trimmedLower(req.get_header_value("Content-Length", "", i));
     if (!allDigits(v)) return problems::invalidParameter("Content-Length must be a decimal number of bytes");
     if (v != length) return problems::invalidParameter("the request has several different Content-Length values");
   }
@@ -40,7 +35,7 @@ std::optional<api::Problem> framingProblem(const httplib::Request& req, size_t m
   const std::string digits = lengths ? length.substr(std::min(length.find_first_not_of('0'), length.size() - 1)) : "";
   if (lengths && (digits.size() > 19 || std::stoull(digits) > maxBodyBytes + kDrainBytes))
     return problems::payloadTooLarge(maxBodyBytes);
-  // httplib 0.11 leaves the body of a GET unread, to be parsed as the next request: refused.
+  // httplib leaves the body of a GET unread, to be parsed as the next request: refused.
   const bool bodiless = req.method == "GET" || req.method == "HEAD" || req.method == "OPTIONS";
   if (bodiless && (req.has_header("Transfer-Encoding") || (lengths && digits != "0")))
     return problems::invalidParameter("a " + req.method + " request must not have a body");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "server/cli_args.h"
+#include "server/cluster/db/url_redaction.h"
 
 namespace specula::cli {
 namespace {
@@ -74,14 +75,20 @@ const Option kOptions[] = {
      }},
     {"--port", "SPECULA_PORT", "TCP port, 0 = any free one (default 8080)",
      [](ServeConfig& c, const Source& s) { c.port = int(integerIn(s, 0, 65535)); }},
-    {"--workers", "SPECULA_WORKERS", "jobs rendered at the same time (default 1)",
-     [](ServeConfig& c, const Source& s) { c.workers = int(integerIn(s, 1, 256)); }},
+    {"--workers", "SPECULA_WORKERS", "jobs rendered at the same time (default 1; a cluster replica may have 0: it serves the API only)",
+     [](ServeConfig& c, const Source& s) { c.workers = int(integerIn(s, 0, 256)); }},
     {"--threads", "SPECULA_THREADS", "render threads per job (default hardware threads / workers)",
      [](ServeConfig& c, const Source& s) { c.threads = int(integerIn(s, 1, 1024)); }},
     {"--queue", "SPECULA_QUEUE", "jobs that may wait for a worker (default 16)",
      [](ServeConfig& c, const Source& s) { c.queue = int(integerIn(s, 0, 1'000'000)); }},
-    {"--http-threads", "SPECULA_HTTP_THREADS", "connections served at once (default 32)",
+    {"--http-threads", "SPECULA_HTTP_THREADS", "connection threads kept ready; more start when all are busy (default 32)",
      [](ServeConfig& c, const Source& s) { c.httpThreads = int(integerIn(s, 2, 4096)); }},
+    {"--max-connections", "SPECULA_MAX_CONNECTIONS", "connections served at once, one more gets 503 (default 512)",
+     [](ServeConfig& c, const Source& s) { c.maxConnections = int(integerIn(s, 2, 65536)); }},
+    {"--head-timeout-s", "SPECULA_HEAD_TIMEOUT_S", "seconds a request's head may take from its first byte (default 10)",
+     [](ServeConfig& c, const Source& s) { c.headTimeoutS = int(integerIn(s, 1, 3600)); }},
+    {"--body-timeout-s", "SPECULA_BODY_TIMEOUT_S", "seconds a request's body may take after its head (default 60)",
+     [](ServeConfig& c, const Source& s) { c.bodyTimeoutS = int(integerIn(s, 1, 86400)); }},
     {"--max-body-bytes", "SPECULA_MAX_BODY_BYTES", "largest request body (default 16 MiB)",
      [](ServeConfig& c, const Source& s) { c.maxBodyBytes = size_t(integerIn(s, 1, 1LL << 34)); }},
     {"--max-pixels", "SPECULA_MAX_PIXELS", "largest width x height (default 4096 x 4096)",
@@ -108,6 +115,18 @@ const Option kOptions[] = {
      [](ServeConfig& c, const Source& s) { c.apiToken = token(s); }},
     {"--cors-origin", "SPECULA_CORS_ORIGIN", "value of Access-Control-Allow-Origin (default: no CORS)",
      [](ServeConfig& c, const Source& s) { c.corsOrigin = token(s); }},
+    {"--cluster", "SPECULA_CLUSTER_URL", "cluster mode: share jobs with the replicas of this PostgreSQL URL",
+     [](ServeConfig& c, const Source& s) {
+       if (s.text.rfind("postgresql://", 0) != 0 && s.text.rfind("postgres://", 0) != 0)
+         throw UsageError(s.name + " must be a postgresql:// URL");
+       c.clusterUrl = s.text;
+     }},
+    {"--piece-pixels", "SPECULA_PIECE_PIXELS", "cluster: pixels per piece of a frame (default 65536)",
+     [](ServeConfig& c, const Source& s) { c.piecePixels = integerIn(s, 256, 1LL << 30); }},
+    {"--lease-seconds", "SPECULA_LEASE_SECONDS", "cluster: a claim on a piece expires this long after its last heartbeat (default 10)",
+     [](ServeConfig& c, const Source& s) { c.leaseS = secondsAtLeast(s, 1, false); }},
+    {"--max-attempts", "SPECULA_MAX_ATTEMPTS", "cluster: claims of one piece before its job fails (default 4)",
+     [](ServeConfig& c, const Source& s) { c.maxAttempts = int(integerIn(s, 1, 100)); }},
 };
 
 }  // namespace
@@ -143,8 +162,12 @@ ServeConfig loadServeConfig(int argc, char** argv, int first, const EnvLookup& e
     std::error_code ec;
     if (std::filesystem::is_directory("scenes", ec)) config.assetsDir = std::filesystem::absolute("scenes", ec);
   }
+  if (!config.clusterUrl.empty() && !config.dataDir.empty())
+    throw UsageError("--data-dir and --cluster exclude each other: a cluster keeps its jobs in the database");
+  if (config.workers == 0 && config.clusterUrl.empty())
+    throw UsageError("--workers 0 is for a cluster replica that only serves the API (--cluster)");
   if (config.threads == 0)
-    config.threads = std::max(1, int(std::thread::hardware_concurrency()) / config.workers);
+    config.threads = std::max(1, int(std::thread::hardware_concurrency()) / std::max(1, config.workers));
   return config;
 }
 
@@ -157,7 +180,9 @@ std::string describeConfig(const ServeConfig& c) {
          ", job time limit " +
          (c.jobTimeLimitS > 0 ? std::to_string(int(c.jobTimeLimitS)) + " s" : std::string("none")) +
          ", assets " + or_(c.assetsDir, "(none)") + ", data " + or_(c.dataDir, "(memory only)") + ", auth " +
-         (c.apiToken.empty() ? "off" : "on") + (c.corsOrigin.empty() ? "" : ", CORS " + c.corsOrigin);
+         (c.apiToken.empty() ? "off" : "on") + (c.corsOrigin.empty() ? "" : ", CORS " + c.corsOrigin) +
+         (c.clusterUrl.empty() ? "" : ", cluster " + cluster::redactUrl(c.clusterUrl) + ", pieces of " +
+                                          std::to_string(c.piecePixels) + " pixels");
 }
 
 }  // namespace specula::cli

@@ -17,7 +17,10 @@ struct ServeConfig {
   int workers = 1;                     // --workers: jobs rendered at the same time
   int threads = 0;                     // --threads: render threads per job; 0 = hardware threads / workers
   int queue = 16;                      // --queue: jobs that may wait beyond the `workers` running ones
-  int httpThreads = 32;                // --http-threads: connections served at once (SSE and sync renders hold one)
+  int httpThreads = 32;                // --http-threads: connection threads kept ready (more start when all are busy)
+  int maxConnections = 512;            // --max-connections: connections served at once; one more gets 503
+  int headTimeoutS = 10;               // --head-timeout-s: a request's head, from its first byte
+  int bodyTimeoutS = 60;               // --body-timeout-s: a request's body, from its head's end
   std::size_t maxBodyBytes = 16u << 20;  // --max-body-bytes
   api::LoadLimits limits = defaultLimits();  // --max-pixels, --max-spp, --max-depth, --max-triangles
   int maxSceneMemoryMb = 0;            // --max-scene-memory-mb: Embree memory per scene build; 0 = no cap
@@ -28,6 +31,11 @@ struct ServeConfig {
   std::filesystem::path dataDir;       // --data-dir: finished jobs persist here; empty = memory only
   std::string apiToken;                // --api-token / SPECULA_API_TOKEN: empty = no authentication
   std::string corsOrigin;              // --cors-origin: Access-Control-Allow-Origin; empty = no CORS headers
+  // Cluster mode (docs/cluster.md): replicas sharing one PostgreSQL; empty = one process on its own.
+  std::string clusterUrl;              // --cluster / SPECULA_CLUSTER_URL: postgresql://...
+  long long piecePixels = 65536;       // --piece-pixels: pixels per piece of a frame
+  double leaseS = 10;                  // --lease-seconds: a claim on a piece lasts this long without a heartbeat
+  int maxAttempts = 4;                 // --max-attempts: claims of one piece before its job fails
 
   static api::LoadLimits defaultLimits() {
     api::LoadLimits l;

@@ -1,6 +1,9 @@
-// `specula serve`: the HTTP render server. SIGTERM or SIGINT drains it: new jobs get 503, the
-// waiting ones are canceled, the running ones get --grace-seconds to finish (a second signal cuts
-// that short) and are canceled after; then the server stops and the process exits 0.
+// `specula serve`: the HTTP render server, on its own (jobs in memory and --data-dir) or as a
+// replica of a cluster (--cluster: jobs in PostgreSQL). SIGTERM or SIGINT drains it: new jobs get
+// 503; on its own the waiting jobs are canceled and the running ones get --grace-seconds to finish
+// (a second signal cuts that short) and are canceled after; a replica stops claiming, lets its
+// pieces finish within the grace and hands the rest back to the cluster. Then the server stops
+// and the process exits 0.
 #include <pthread.h>
 #include <signal.h>
 
@@ -14,6 +17,8 @@
 #include "server/cli_args.h"
 #include "server/commands.h"
 #include "server/http_server.h"
+#include "server/http_util.h"
+#include "server/cluster/cluster_jobs.h"
 #include "server/job_service.h"
 #include "server/log_line.h"
 #include "server/serve_config.h"
@@ -44,21 +49,48 @@ int runServe(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);  // a data dir over RLIMIT_FSIZE fails the write (EFBIG), not the process
 
   server::Metrics metrics;
-  std::unique_ptr<server::JobService> jobs;
-  try {
-    server::ServiceSettings settings;
-    settings.workers = config.workers;
-    settings.queue = config.queue;
-    settings.run = {config.threads, config.jobTimeLimitS, size_t(config.maxSceneMemoryMb) << 20};
-    settings.keepFinishedS = config.keepFinishedS;
-    settings.dataDir = config.dataDir;
-    jobs = std::make_unique<server::JobService>(settings, metrics);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "specula serve: --data-dir: %s\n", e.what());
-    return 2;
+  std::unique_ptr<server::JobBackend> jobs;
+  if (config.clusterUrl.empty()) {
+    try {
+      server::ServiceSettings settings;
+      settings.workers = config.workers;
+      settings.queue = config.queue;
+      settings.run = {config.threads, config.jobTimeLimitS, size_t(config.maxSceneMemoryMb) << 20};
+      settings.keepFinishedS = config.keepFinishedS;
+      settings.dataDir = config.dataDir;
+      jobs = std::make_unique<server::JobService>(settings, metrics);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "specula serve: --data-dir: %s\n", e.what());
+      return 2;
+    }
+  } else {
+    try {
+      cluster::ClusterServiceSettings settings;
+      settings.queue = config.queue;
+      cluster::WorkerSettings& w = settings.workers;
+      w.workers = config.workers;
+      w.run = {config.threads, config.jobTimeLimitS, size_t(config.maxSceneMemoryMb) << 20};
+      w.load = server::http::sceneLoadOptions(config);
+      w.keepFinishedS = config.keepFinishedS;
+      w.cluster.url = config.clusterUrl;
+      w.cluster.replicaId = cluster::newReplicaId();
+      w.cluster.piecePixels = config.piecePixels;
+      w.cluster.leaseS = config.leaseS;
+      w.cluster.heartbeatS = std::max(0.2, config.leaseS / 5);
+      w.cluster.maxAttempts = config.maxAttempts;
+      jobs = std::make_unique<cluster::ClusterJobService>(settings, metrics);
+    } catch (const std::exception& e) {
+      server::writeLog("cannot join the cluster", {{"error", e.what()}});
+      return 1;
+    }
   }
 
-  httplib::Server svr;
+  server::ConnectionLimits limits;
+  limits.headTimeout = std::chrono::seconds(config.headTimeoutS);
+  limits.bodyTimeout = std::chrono::seconds(config.bodyTimeoutS);
+  limits.maxConnections = size_t(config.maxConnections);
+  limits.warmThreads = size_t(config.httpThreads);
+  server::GuardedServer svr(limits);
   server::RouteContext ctx{*jobs, metrics, config};
   server::configureServer(svr, ctx);
   int port = config.port;

@@ -25,16 +25,28 @@ bool send(httplib::DataSink& sink, StreamState& st, const char* event, const std
 
 }  // namespace
 
-void streamJobEvents(httplib::Response& res, std::shared_ptr<Job> job, const JobService& jobs) {
+void streamJobEvents(httplib::Response& res, std::string id, const JobBackend& jobs) {
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Accel-Buffering", "no");  // tell proxies not to hold events back
   auto st = std::make_shared<StreamState>();
   res.set_chunked_content_provider(
-      "text/event-stream", [job = std::move(job), &jobs, st](size_t, httplib::DataSink& sink) {
-        // At most one status event per poll; the final one as soon as the job ends.
-        if (st->started) job->waitFinished(kPoll);
-        st->started = true;
-        const api::JobStatus s = jobs.status(*job);
+      "text/event-stream", [id = std::move(id), &jobs, st](size_t, httplib::DataSink& sink) {
+        // At most one status event per poll; the final one as soon as the job ends. The provider
+        // runs outside the route's exception handling: a backend that cannot answer now (the
+        // cluster's database restarting) ends the stream, and the client reconnects.
+        std::optional<api::JobStatus> status;
+        try {
+          if (st->started) jobs.waitFinished(id, kPoll);
+          st->started = true;
+          status = jobs.status(id);
+        } catch (const std::exception&) {
+          return false;
+        }
+        if (!status) {  // removed meanwhile: the stream ends
+          sink.done();
+          return true;
+        }
+        const api::JobStatus& s = *status;
         std::string text = api::toJson(s).dump();
         if (api::isTerminal(s.state)) {
           if (!send(sink, *st, "done", text)) return false;

@@ -18,20 +18,20 @@
 // Colour textures hold linear values encoded with the sRGB curve (toSrgb8).
 //
 // Build by hand (the CMake target is specula_make_assets, linked to specula_core):
-//   g++ -std=c++17 -O2 -I. tools/make_assets.cpp core/image/*.cpp -lOpenImageIO -lOpenImageIO_Util
+//   g++ -std=c++17 -O2 -I. tools/make_assets.cpp core/image/tonemap.cpp core/image/png_writer.cpp -lpng16
 //       -o /tmp/make_assets
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "core/image/png_writer.h"
 #include "core/image/tonemap.h"
 #include "core/math/vec.h"
 
@@ -60,15 +60,17 @@ uint8_t unit8(double v) { return uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 2
 // name and a rename so that no half-written file is ever left.
 void writePng(const fs::path& path, const Raster8& r, bool srgb) {
   const fs::path tmp = path.string() + ".tmp";
-  auto out = OIIO::ImageOutput::create("png");
-  if (!out) throw std::runtime_error(path.string() + ": no PNG writer");
-  OIIO::ImageSpec spec(r.w, r.h, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("png:compressionLevel", 9);
-  if (srgb) spec.attribute("oiio:ColorSpace", "sRGB");
-  if (!out->open(tmp.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, r.px.data()) ||
-      !out->close())
-    throw std::runtime_error(path.string() + ": " + out->geterror());
-  out.reset();
+  std::vector<unsigned char> bytes;
+  try {
+    bytes = encodePngRgb8(r.px.data(), r.w, r.h, PngOptions{9, srgb});
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!f) throw std::runtime_error(path.string() + ": cannot write " + tmp.string());
+  }
   fs::rename(tmp, path);
   std::printf("%s: %dx%d, %llu bytes\n", path.string().c_str(), r.w, r.h,
               static_cast<unsigned long long>(fs::file_size(path)));

@@ -7,23 +7,13 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 
 #include <embree3/rtcore.h>
 
+#include "core/embree/embree_errors.h"
+
 namespace specula {
-
-class EmbreeError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// A scene whose build would need more Embree memory than its cap allows.
-class SceneMemoryLimitError : public EmbreeError {
- public:
-  using EmbreeError::EmbreeError;
-};
 
 class EmbreeDevice {
  public:

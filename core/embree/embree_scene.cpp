@@ -35,6 +35,15 @@ void setRay(RTCRay& r, const Ray& ray, float tmin, float tmax) {
   r.flags = 0;
 }
 
+template <class Shape>
+SurfaceHit analyticSurface(const void* data, const HitRecord& hit, const Ray& ray, bool, bool) {
+  return static_cast<const ShapeGroup<Shape>*>(data)->shapes[hit.primID].surface(ray, hit.t);
+}
+
+SurfaceHit meshSurface(const void* data, const HitRecord& hit, const Ray&, bool tangents, bool uvs) {
+  return triangleSurface(*static_cast<const TriangleMesh*>(data), hit.primID, hit.u, hit.v, tangents, uvs);
+}
+
 }  // namespace
 
 EmbreeScene::EmbreeScene(GeometrySet geometry, size_t memoryCapBytes) : geometry_(std::move(geometry)) {
@@ -70,14 +79,14 @@ void EmbreeScene::build() {
     positions.pop_back();
     attachMesh(i);
   }
-  attachShapes(geometry_.spheres, GeomKind::Spheres, false);
-  attachShapes(geometry_.ellipsoids, GeomKind::Ellipsoids, false);
-  attachShapes(geometry_.planes, GeomKind::Planes, false);
-  attachShapes(geometry_.rectangles, GeomKind::Rectangles, false);
-  attachShapes(geometry_.areaLights, GeomKind::AreaLights, true);
-  const void* groups[] = {&geometry_.spheres, &geometry_.ellipsoids, &geometry_.planes, &geometry_.rectangles,
-                          &geometry_.areaLights};
-  for (const void* g : groups) detail::tsanRelease(g);  // to the bounds callbacks (tsan_annotations.h)
+  std::vector<const void*> groups;  // handed to the bounds callbacks (tsan_annotations.h)
+  geometry_.forEachGroup([&](const auto& group) {
+    attachShapes(group, HitTarget::Kind::Object);
+    groups.push_back(&group);
+  });
+  attachShapes(geometry_.areaLights, HitTarget::Kind::AreaLight);
+  groups.push_back(&geometry_.areaLights);
+  for (const void* g : groups) detail::tsanRelease(g);
   rtcCommitScene(scene_);
   for (const void* g : groups) detail::tsanAcquire(g);
 }
@@ -98,14 +107,19 @@ void EmbreeScene::attachMesh(int meshIndex) {
   rtcCommitGeometry(g);
   const unsigned id = rtcAttachGeometry(scene_, g);
   rtcReleaseGeometry(g);
-  if (geoms_.size() <= id) geoms_.resize(id + 1);
-  geoms_[id] = {GeomKind::Mesh, meshIndex};
+  record(id, {HitTarget::Kind::Object, nullptr, geometry_.meshObjects[meshIndex], meshSurface, &mesh});
+}
+
+void EmbreeScene::record(unsigned geomID, const GeomInfo& info) {
+  if (geoms_.size() <= geomID) geoms_.resize(geomID + 1);
+  geoms_[geomID] = info;
 }
 
 template <class Shape>
-void EmbreeScene::attachShapes(const ShapeGroup<Shape>& group, GeomKind kind, bool skipForShadows) {
+void EmbreeScene::attachShapes(const ShapeGroup<Shape>& group, HitTarget::Kind kind) {
   if (group.empty()) return;
-  hasUserGeometry_ = hasUserGeometry_ || kind != GeomKind::AreaLights;
+  const bool skipForShadows = kind == HitTarget::Kind::AreaLight;  // lights cast no shadows
+  hasUserGeometry_ = hasUserGeometry_ || !skipForShadows;
   RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
   rtcSetGeometryUserPrimitiveCount(g, unsigned(group.shapes.size()));
   rtcSetGeometryUserData(g, const_cast<ShapeGroup<Shape>*>(&group));
@@ -120,8 +134,7 @@ void EmbreeScene::attachShapes(const ShapeGroup<Shape>& group, GeomKind kind, bo
   rtcCommitGeometry(g);
   const unsigned id = rtcAttachGeometry(scene_, g);
   rtcReleaseGeometry(g);
-  if (geoms_.size() <= id) geoms_.resize(id + 1);
-  geoms_[id] = {kind, -1};
+  record(id, {kind, group.ids.data(), -1, analyticSurface<Shape>, &group});
 }
 
 bool EmbreeScene::intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit) const {
@@ -191,15 +204,7 @@ bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax) const {
 
 SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray, bool tangents, bool uvs) const {
   const GeomInfo& g = geoms_[hit.geomID];
-  switch (g.kind) {
-    case GeomKind::Mesh: return triangleSurface(geometry_.meshes[g.mesh], hit.primID, hit.u, hit.v, tangents, uvs);
-    case GeomKind::Spheres: return geometry_.spheres.shapes[hit.primID].surface(ray, hit.t);
-    case GeomKind::Ellipsoids: return geometry_.ellipsoids.shapes[hit.primID].surface(ray, hit.t);
-    case GeomKind::Planes: return geometry_.planes.shapes[hit.primID].surface(ray, hit.t);
-    case GeomKind::Rectangles: return geometry_.rectangles.shapes[hit.primID].surface(ray, hit.t);
-    case GeomKind::AreaLights: return geometry_.areaLights.shapes[hit.primID].surface(ray, hit.t);
-  }
-  return {};
+  return g.surface(g.data, hit, ray, tangents, uvs);
 }
 
 }  // namespace specula

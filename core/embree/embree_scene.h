@@ -54,29 +54,28 @@ class EmbreeScene {
   SurfaceHit surface(const HitRecord& hit, const Ray& ray, bool tangents = true, bool uvs = true) const;
   HitTarget target(const HitRecord& hit) const {  // inline: once per hit
     const GeomInfo& g = geoms_[hit.geomID];
-    switch (g.kind) {
-      case GeomKind::Mesh: return {HitTarget::Kind::Object, geometry_.meshObjects[g.mesh]};
-      case GeomKind::Spheres: return {HitTarget::Kind::Object, geometry_.spheres.ids[hit.primID]};
-      case GeomKind::Ellipsoids: return {HitTarget::Kind::Object, geometry_.ellipsoids.ids[hit.primID]};
-      case GeomKind::Planes: return {HitTarget::Kind::Object, geometry_.planes.ids[hit.primID]};
-      case GeomKind::Rectangles: return {HitTarget::Kind::Object, geometry_.rectangles.ids[hit.primID]};
-      case GeomKind::AreaLights: return {HitTarget::Kind::AreaLight, geometry_.areaLights.ids[hit.primID]};
-    }
-    return {HitTarget::Kind::Object, -1};
+    return {g.kind, g.ids ? g.ids[hit.primID] : g.object};
   }
   const GeometrySet& geometry() const { return geometry_; }
   bool hasUserGeometry() const { return hasUserGeometry_; }
 
  private:
-  enum class GeomKind : uint8_t { Mesh, Spheres, Ellipsoids, Planes, Rectangles, AreaLights };
+  // One dispatch record per Embree geometry: what a hit on it is (an object or a visible light,
+  // by primitive through `ids`, or `object` for a whole mesh) and how its surface is rebuilt.
+  using SurfaceFn = SurfaceHit (*)(const void* data, const HitRecord& hit, const Ray& ray, bool tangents,
+                                   bool uvs);
   struct GeomInfo {
-    GeomKind kind;
-    int mesh = -1;  // index into geometry_.meshes for Mesh
+    HitTarget::Kind kind = HitTarget::Kind::Object;
+    const int* ids = nullptr;
+    int object = -1;
+    SurfaceFn surface = nullptr;
+    const void* data = nullptr;  // the ShapeGroup or the TriangleMesh
   };
   void build();  // creates, fills and commits scene_
   void attachMesh(int meshIndex);
   template <class Shape>
-  void attachShapes(const ShapeGroup<Shape>& group, GeomKind kind, bool skipForShadows);
+  void attachShapes(const ShapeGroup<Shape>& group, HitTarget::Kind kind);
+  void record(unsigned geomID, const GeomInfo& info);
 
   GeometrySet geometry_;
   std::vector<GeomInfo> geoms_;  // indexed by Embree geomID

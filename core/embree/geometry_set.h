@@ -1,13 +1,11 @@
 #pragma once
 // The scene's primitives grouped by type, ready to be handed to Embree: one Embree geometry per
-// analytic type (N primitives each), one per triangle mesh, one for the visible area lights.
+// analytic type (a ShapeGroup per entry of AnalyticShapes, core/geometry/shape_list.h), one per
+// triangle mesh, one for the visible area lights.
+#include <tuple>
 #include <vector>
 
-#include "core/geometry/ellipsoid.h"
-#include "core/geometry/plane.h"
-#include "core/geometry/rectangle.h"
-#include "core/geometry/sphere.h"
-#include "core/geometry/triangle_mesh.h"
+#include "core/geometry/shape_list.h"
 
 namespace specula {
 
@@ -19,14 +17,29 @@ struct ShapeGroup {
   bool empty() const { return shapes.empty(); }
 };
 
+template <class... Shapes>
+using ShapeGroups = std::tuple<ShapeGroup<Shapes>...>;
+
 struct GeometrySet {
-  ShapeGroup<Sphere> spheres;
-  ShapeGroup<Ellipsoid> ellipsoids;
-  ShapeGroup<Plane> planes;
-  ShapeGroup<Rectangle> rectangles;
+  AnalyticShapes::apply<ShapeGroups> analytic;
   std::vector<TriangleMesh> meshes;
   std::vector<int> meshObjects;
   ShapeGroup<Rectangle> areaLights;  // visible area lights: seen by camera/secondary rays only
+
+  template <class Shape>
+  ShapeGroup<Shape>& group() { return std::get<ShapeGroup<Shape>>(analytic); }
+  template <class Shape>
+  const ShapeGroup<Shape>& group() const { return std::get<ShapeGroup<Shape>>(analytic); }
+  // f(group) for each analytic group, in the order of AnalyticShapes.
+  template <class F>
+  void forEachGroup(F&& f) const {
+    std::apply([&f](const auto&... groups) { (f(groups), ...); }, analytic);
+  }
+  bool hasAnalytic() const {
+    bool any = false;
+    forEachGroup([&any](const auto& g) { any = any || !g.empty(); });
+    return any;
+  }
 };
 
 }  // namespace specula

@@ -5,14 +5,14 @@
 
 #include <cmath>
 
+#include "core/geometry/sphere_roots.h"
+
 namespace specula {
 
 namespace {
 
 constexpr double kTwoPiD = 6.283185307179586476925286766559;
 constexpr double kPiD = 3.141592653589793238462643383279;
-
-inline double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 }  // namespace
 
@@ -64,27 +64,7 @@ bool Ellipsoid::localRoots(const Ray& ray, double f[3], double d[3], double& t0,
   const double dw[3] = {ray.d.x, ray.d.y, ray.d.z};
   toLocalD(fw, f);
   toLocalD(dw, d);
-  const double a = dot3(d, d);
-  if (!(a > 0.0) || !std::isfinite(a)) return false;
-  const double bp = dot3(f, d);
-  const double c = dot3(f, f) - 1.0;
-  // Stable discriminant as for the sphere: perpendicular-distance form outside, b'^2 - a c
-  // (no cancellation, never negative) from inside.
-  double disc;
-  if (c < 0.0) {
-    disc = bp * bp - a * c;
-  } else {
-    const double k = bp / a;
-    const double perp[3] = {f[0] - k * d[0], f[1] - k * d[1], f[2] - k * d[2]};
-    const double len = std::sqrt(dot3(perp, perp));
-    disc = a * (1.0 - len) * (1.0 + len);
-  }
-  if (!(disc >= 0.0) || !std::isfinite(disc)) return false;
-  const double q = -(bp + std::copysign(std::sqrt(disc), bp));
-  t0 = q / a;
-  t1 = (q != 0.0) ? c / q : t0;
-  if (t0 > t1) std::swap(t0, t1);
-  return std::isfinite(t0) && std::isfinite(t1);
+  return sphereRoots(f, d, 1.0, t0, t1);
 }
 
 bool Ellipsoid::intersect(const Ray& ray, float tmin, float tmax, float& tHit) const {

@@ -8,8 +8,13 @@
 
 namespace specula {
 
+// The scene format's "ellipsoid" object: centre and three orthogonal semi-axis vectors.
+struct EllipsoidDesc { Vec3 center; Vec3 axes[3]; };
+
 class Ellipsoid {
  public:
+  using Desc = EllipsoidDesc;
+  explicit Ellipsoid(const EllipsoidDesc& d) : Ellipsoid(d.center, d.axes[0], d.axes[1], d.axes[2]) {}
   Ellipsoid(Vec3 center, Vec3 axis0, Vec3 axis1, Vec3 axis2);
   Bounds3 bounds() const;
   bool intersect(const Ray& ray, float tmin, float tmax, float& tHit) const;

@@ -1,6 +1,6 @@
 #pragma once
 // Rays, bounds and the error-bound ray-origin offset (pbrt-v4 OffsetRayOrigin, see
-// shared/NUMERICS.md): a secondary ray leaves a hit from a point pushed just past the hit's
+// docs/numerics.md, "Ray offsets"): a secondary ray leaves a hit from a point pushed just past the hit's
 // floating-point error box, so no fixed epsilon has to fit every scale.
 #include <cmath>
 #include <cstdint>

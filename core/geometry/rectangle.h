@@ -6,8 +6,13 @@
 
 namespace specula {
 
+// The scene format's "rectangle" object: a corner and two edges.
+struct RectangleDesc { Vec3 corner, edgeU, edgeV; };
+
 class Rectangle {
  public:
+  using Desc = RectangleDesc;
+  explicit Rectangle(const RectangleDesc& d) : Rectangle(d.corner, d.edgeU, d.edgeV) {}
   Rectangle(Vec3 corner, Vec3 edgeU, Vec3 edgeV);
   Bounds3 bounds() const;
   bool intersect(const Ray& ray, float tmin, float tmax, float& tHit) const;

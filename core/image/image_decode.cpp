@@ -1,16 +1,15 @@
-// Image decoding through OpenImageIO 2.4, from files and from memory buffers.
+// Image decoding: format detection and header prechecks here, the decoding itself in the image I/O
+// module (OpenImageIO 2.4, loaded on first use: core/image/imageio_module.h).
 //
-// Memory buffers: the format is detected from the magic bytes, the matching reader is created by
-// format name (so OIIO never goes looking for other plugins or touches the file system) and fed
-// through a Filesystem::IOMemReader. A format whose reader lacks IOProxy support (none of the
-// detected ones in OIIO 2.4, but plugins vary) is decoded from a private temporary file instead.
+// Memory buffers: the format is detected from the magic bytes and the module creates the matching
+// reader by format name (so OIIO never goes looking for other plugins or touches the file system)
+// and feeds it from memory. A format whose reader cannot read from memory (none of the detected
+// ones in OIIO 2.4, but plugins vary) is decoded from a private temporary file instead.
 //
 // Safety: the pixel count is checked against maxPixels from the header before any pixel memory is
 // allocated (for GIF and WebP, whose readers allocate inside open(), from our own header parse);
-// every exception out of a reader becomes a std::runtime_error naming the source.
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
+// every failure, an exception out of a reader included, becomes a std::runtime_error naming the
+// source.
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -18,27 +17,17 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <unistd.h>
 
 #include "core/image/image_io.h"
+#include "core/image/imageio_module.h"
 
 namespace specula {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string oiioError(const OIIO::ImageInput* in) {
-  std::string msg = in ? in->geterror() : std::string();
-  const std::string global = OIIO::geterror();  // always drain the thread's global error
-  if (msg.empty()) msg = global;
-  for (char& ch : msg)  // keep messages to one line
-    if (ch == '\n' || ch == '\r') ch = ' ';
-  while (!msg.empty() && msg.back() == ' ') msg.pop_back();
-  return msg.empty() ? std::string("unknown error") : msg;
-}
 
 [[noreturn]] void fail(const std::string& what, const std::string& msg) {
   throw std::runtime_error(what + ": " + msg);
@@ -53,39 +42,17 @@ void checkSize(long long w, long long h, const std::string& what, long long maxP
                    " pixels, more than the limit of " + std::to_string(maxPixels));
 }
 
-OIIO::ImageSpec readConfig() {
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);  // colour as stored, not premultiplied by alpha
-  return config;
-}
-
-// Reads subimage 0 of an opened input into rgb floats; `what` names the source in errors.
-FloatImage readOpened(OIIO::ImageInput& in, const std::string& what, long long maxPixels) {
-  const OIIO::ImageSpec& spec = in.spec();
-  checkSize(spec.width, spec.height, what, maxPixels);
-  if (spec.depth != 1) fail(what, "volume images are not supported");
-  const int nch = spec.nchannels;
-  if (nch < 1) fail(what, "image has no channels");
-  // 1 or 2 channels: grey (+ alpha); 3 or more: the first three are rgb, the rest (alpha) dropped.
-  const int nread = nch >= 3 ? 3 : 1;
-  const size_t pixels = size_t(spec.width) * size_t(spec.height);
-
-  FloatImage img;
-  img.width = spec.width;
-  img.height = spec.height;
-  img.rgb.assign(pixels * 3, 0.0f);
-  if (nread == 3) {
-    if (!in.read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, img.rgb.data()))
-      fail(what, "cannot decode image: " + oiioError(&in));
-  } else {
-    std::vector<float> grey(pixels);
-    if (!in.read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, grey.data()))
-      fail(what, "cannot decode image: " + oiioError(&in));
-    for (size_t i = 0; i < pixels; ++i)
-      img.rgb[3 * i] = img.rgb[3 * i + 1] = img.rgb[3 * i + 2] = grey[i];
+// The module's allocation callback: room for the decoded rgb in a FloatImage.
+float* allocateRgb(void* ctx, int width, int height) {
+  auto* img = static_cast<FloatImage*>(ctx);
+  try {
+    img->width = width;
+    img->height = height;
+    img->rgb.assign(size_t(width) * size_t(height) * 3, 0.0f);
+  } catch (const std::exception&) {
+    return nullptr;
   }
-  in.close();
-  return img;
+  return img->rgb.data();
 }
 
 bool startsWith(const std::vector<unsigned char>& b, const char* magic, size_t n, size_t at = 0) {
@@ -208,10 +175,12 @@ FloatImage decodePath(const std::string& path, const std::string& what, long lon
     const std::string format = detectFormat(head);
     if (!format.empty()) precheckHeader(head, total, format, what, maxPixels);
   }
-  const OIIO::ImageSpec config = readConfig();
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) fail(what, "cannot open image: " + oiioError(nullptr));
-  return readOpened(*in, what, maxPixels);
+  const SpeculaImageioApi& module = imageioModule();
+  FloatImage img;
+  char* error = nullptr;
+  const int status = module.decode_file(path.c_str(), maxPixels, &img, allocateRgb, &error);
+  throwOnImageioError(module, status, error, what);
+  return img;
 }
 
 // The file name's extension (lower case, no dot), or empty.
@@ -233,25 +202,25 @@ FloatImage decodeMemory(const std::vector<unsigned char>& bytes, long long maxPi
                "PNM or TGA 2.0)");
   precheckHeader(bytes, static_cast<long long>(bytes.size()), format, what, maxPixels);
 
-  // Declared before the input so that it outlives it, whatever happens.
-  OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(format);
-  if (!in && detectFormat(bytes).empty()) {
-    OIIO::geterror();  // drain the thread's error about the unknown extension
-    fail(what, "unrecognised image format (expected PNG, JPEG, EXR, HDR, TIFF, BMP, GIF, WebP, "
-               "PNM or TGA 2.0)");
+  const SpeculaImageioApi& module = imageioModule();
+  FloatImage img;
+  char* error = nullptr;
+  const std::string fileName = "specula-memory-image." + extensionFor(format);
+  const int status = module.decode_memory(bytes.data(), bytes.size(), format.c_str(), fileName.c_str(), maxPixels,
+                                          &img, allocateRgb, &error);
+  if (status == SPECULA_IMAGEIO_NO_READER) {
+    const std::string why = error ? error : "unknown error";
+    if (error) module.free_message(error);
+    if (detectFormat(bytes).empty())
+      fail(what, "unrecognised image format (expected PNG, JPEG, EXR, HDR, TIFF, BMP, GIF, WebP, "
+                 "PNM or TGA 2.0)");
+    fail(what, "no " + format + " reader available: " + why);
   }
-  if (!in) fail(what, "no " + format + " reader available: " + oiioError(nullptr));
-
-  if (in->supports("ioproxy")) {
-    if (!in->set_ioproxy(&reader)) fail(what, "cannot attach memory reader: " + oiioError(in.get()));
-    const OIIO::ImageSpec config = readConfig();
-    OIIO::ImageSpec spec;
-    if (!in->open("specula-memory-image." + extensionFor(format), spec, config))
-      fail(what, "cannot decode " + format + " data: " + oiioError(in.get()));
-    return readOpened(*in, what, maxPixels);
+  if (status != SPECULA_IMAGEIO_NEEDS_FILE) {
+    throwOnImageioError(module, status, error, what);
+    return img;
   }
-  in.reset();
+  if (error) module.free_message(error);
 
   // Fallback: a private temporary file, removed again whatever happens.
   static std::atomic<unsigned> counter{0};

@@ -1,7 +1,6 @@
-// Image encoding through OpenImageIO 2.4 into memory (Filesystem::IOVecOutput); files are written
-// from the same bytes via a temporary name and a rename, so a reader never sees half a file.
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+// Image encoding into memory: PNG with libpng (png_writer.h), EXR through the image I/O module
+// (OpenImageIO, loaded on first use: imageio_module.h). Files are written from the same bytes via
+// a temporary name and a rename, so a reader never sees half a file.
 
 #include <algorithm>
 #include <array>
@@ -14,12 +13,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <unistd.h>
 
 #include "core/image/image_io.h"
+#include "core/image/imageio_module.h"
+#include "core/image/png_writer.h"
 
 namespace specula {
 namespace {
@@ -28,15 +28,6 @@ namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const std::string& what, const std::string& msg) {
   throw std::runtime_error(what + ": " + msg);
-}
-
-std::string oiioError(const OIIO::ImageOutput* out) {
-  std::string msg = out ? out->geterror() : std::string();
-  const std::string global = OIIO::geterror();
-  if (msg.empty()) msg = global;
-  for (char& ch : msg)
-    if (ch == '\n' || ch == '\r') ch = ' ';
-  return msg.empty() ? std::string("unknown error") : msg;
 }
 
 // Exact, fast 8-bit sRGB encoding of a display value t in [0, 1], equal bit for bit to
@@ -89,47 +80,74 @@ void checkImage(const FloatImage& img) {
                            std::to_string(size_t(img.width) * size_t(img.height) * 3));
 }
 
+unsigned char* allocateBytes(void* ctx, size_t size) {
+  auto* out = static_cast<std::vector<unsigned char>*>(ctx);
+  try {
+    out->resize(size);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+  return out->data();
+}
+
 }  // namespace
+
+std::vector<unsigned char> encodeExr(const FloatImage& linear, ExrPixels pixels) {
+  checkImage(linear);
+  const SpeculaImageioApi& module = imageioModule();
+  std::vector<unsigned char> out;
+  char* error = nullptr;
+  const int status = module.encode_exr(linear.rgb.data(), linear.width, linear.height,
+                                       pixels == ExrPixels::Float ? 1 : 0, &out, allocateBytes, &error);
+  throwOnImageioError(module, status, error, "image data (EXR encoding)");
+  return out;
+}
 
 std::vector<unsigned char> encodeImage(const FloatImage& linear, ImageFormat format, float exposure,
                                        Tonemap tonemap) {
+  if (format == ImageFormat::Exr) return encodeExr(linear, ExrPixels::Half);
   checkImage(linear);
-  const bool png = format == ImageFormat::Png;
-  const std::string formatName = png ? "png" : "openexr";
-  const std::string what = std::string("image data (") + (png ? "PNG" : "EXR") + " encoding)";
-
-  OIIO::Filesystem::IOVecOutput vecout;  // declared first: it must outlive the output
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(formatName);
-  if (!out) fail(what, "no writer available: " + oiioError(nullptr));
-  if (!out->supports("ioproxy") || !out->set_ioproxy(&vecout))
-    fail(what, "writer cannot write to memory: " + oiioError(out.get()));
-
-  OIIO::ImageSpec spec(linear.width, linear.height, 3,
-                       png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::HALF);
-  if (png) {
-    spec.attribute("png:compressionLevel", 3);  // ~3x faster than zlib 6 on noisy renders, ~6% larger
-    spec.attribute("oiio:ColorSpace", "sRGB");
-  } else {
-    spec.attribute("compression", "zip");
-    spec.attribute("oiio:ColorSpace", "Linear");
+  const Srgb8Table& table = srgb8Table();
+  std::vector<uint8_t> bytes(linear.rgb.size());
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = table.encode(tonemapValue(linear.rgb[i], exposure, tonemap));
+  try {
+    return encodePngRgb8(bytes.data(), linear.width, linear.height);
+  } catch (const std::runtime_error& e) {
+    fail("image data", e.what());  // "image data: PNG encoding: ..."
   }
-  if (!out->open(png ? "specula-image.png" : "specula-image.exr", spec))
-    fail(what, "cannot start encoding: " + oiioError(out.get()));
+}
 
-  bool ok;
-  if (png) {
-    const Srgb8Table& table = srgb8Table();
-    std::vector<uint8_t> bytes(linear.rgb.size());
-    for (size_t i = 0; i < bytes.size(); ++i)
-      bytes[i] = table.encode(tonemapValue(linear.rgb[i], exposure, tonemap));
-    ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
-  } else {
-    ok = out->write_image(OIIO::TypeDesc::FLOAT, linear.rgb.data());
-  }
-  if (!ok) fail(what, "cannot encode: " + oiioError(out.get()));
-  if (!out->close()) fail(what, "cannot finish encoding: " + oiioError(out.get()));
-  out.reset();
-  return std::move(vecout.buffer());
+std::vector<unsigned char> encodeRawImage(const std::string& format, int width, int height, int channels,
+                                          RawPixelType type, const void* data) {
+  const SpeculaImageioApi& module = imageioModule();
+  std::vector<unsigned char> out;
+  char* error = nullptr;
+  const int pixelType = type == RawPixelType::UInt8    ? SPECULA_IMAGEIO_UINT8
+                        : type == RawPixelType::UInt16 ? SPECULA_IMAGEIO_UINT16
+                                                       : SPECULA_IMAGEIO_FLOAT;
+  const int status = module.encode_raw(format.c_str(), width, height, channels, pixelType, data, &out,
+                                       allocateBytes, &error);
+  throwOnImageioError(module, status, error, "image data (" + format + " encoding)");
+  return out;
+}
+
+ImageInfo probeImageMemory(const std::vector<unsigned char>& bytes, const std::string& format) {
+  const SpeculaImageioApi& module = imageioModule();
+  SpeculaImageInfo raw{};
+  char* error = nullptr;
+  const int status = module.probe_memory(bytes.data(), bytes.size(), format.c_str(), &raw, &error);
+  throwOnImageioError(module, status, error, "image data (" + format + ")");
+  ImageInfo info;
+  info.width = raw.width;
+  info.height = raw.height;
+  info.channels = raw.channels;
+  info.pixelType = raw.pixel_type == SPECULA_IMAGEIO_UINT8    ? "uint8"
+                   : raw.pixel_type == SPECULA_IMAGEIO_UINT16 ? "uint16"
+                   : raw.pixel_type == SPECULA_IMAGEIO_HALF   ? "half"
+                   : raw.pixel_type == SPECULA_IMAGEIO_FLOAT  ? "float"
+                                                              : "other";
+  for (int c = 0; c < 4 && c < raw.channels; ++c) info.channelNames.emplace_back(raw.channel_names[c]);
+  return info;
 }
 
 void writeImageFile(const std::string& path, const FloatImage& linear, ImageFormat format,

@@ -1,5 +1,7 @@
 #pragma once
-// Image encode/decode through OpenImageIO: to and from files and memory buffers.
+// Image encode/decode: to and from files and memory buffers. PNG is written with libpng; decoding
+// and EXR go through the image I/O module (OpenImageIO, loaded on first use: imageio_module.h),
+// whose load failure is a std::runtime_error like any other.
 // Throws std::runtime_error with a message naming the file (or "image data") on failure.
 #include <string>
 #include <vector>
@@ -22,5 +24,23 @@ std::vector<unsigned char> encodeImage(const FloatImage& linear, ImageFormat for
                                        Tonemap tonemap);
 void writeImageFile(const std::string& path, const FloatImage& linear, ImageFormat format,
                     float exposure, Tonemap tonemap);
+
+// EXR with half (what encodeImage writes) or full float pixels (reference images of the benches).
+enum class ExrPixels { Half, Float };
+std::vector<unsigned char> encodeExr(const FloatImage& linear, ExrPixels pixels);
+
+// For tests: raw values (1..4 channels, top row first; 2 and 4 carry unassociated alpha last)
+// in any format OpenImageIO writes ("png", "jpeg", "openexr", "tiff", "gif", ...).
+enum class RawPixelType { UInt8, UInt16, Float };
+std::vector<unsigned char> encodeRawImage(const std::string& format, int width, int height, int channels,
+                                          RawPixelType type, const void* data);
+
+// For tests: the header of an image in memory as OpenImageIO reads it with `format`'s reader.
+struct ImageInfo {
+  int width = 0, height = 0, channels = 0;
+  std::string pixelType;  // "uint8", "uint16", "half", "float" or "other"
+  std::vector<std::string> channelNames;  // the first four
+};
+ImageInfo probeImageMemory(const std::vector<unsigned char>& bytes, const std::string& format);
 
 }  // namespace specula

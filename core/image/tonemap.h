@@ -6,7 +6,7 @@
 
 namespace specula {
 
-enum class Tonemap { Clamp, Exposure };  // Exposure: the seed engine's 1 - exp(-2c)
+enum class Tonemap { Clamp, Exposure };  // Exposure: 1 - exp(-2c), the curve of the CSCI 580 engine (README.md)
 enum class ImageFormat { Png, Exr };
 
 float srgbToLinear(float v);  // exact piecewise sRGB EOTF

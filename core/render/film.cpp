@@ -1,6 +1,7 @@
 #include "core/render/film.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace specula {
 
@@ -58,6 +59,47 @@ FilmMoments Film::moments() const {
     m.count[i] = pm.count;
   });
   return m;
+}
+
+bool Film::isTileAligned(const TileRect& r) const {
+  const auto onGrid = [&](int v, int edge) { return v == edge || v % tile_ == 0; };
+  return r.x0 >= 0 && r.y0 >= 0 && r.x0 < r.x1 && r.y0 < r.y1 && r.x1 <= width_ && r.y1 <= height_ &&
+         r.x0 % tile_ == 0 && r.y0 % tile_ == 0 && onGrid(r.x1, width_) && onGrid(r.y1, height_);
+}
+
+namespace {
+void checkInside(const TileRect& r, int width, int height, const char* what) {
+  if (r.x0 < 0 || r.y0 < 0 || r.x0 >= r.x1 || r.y0 >= r.y1 || r.x1 > width || r.y1 > height)
+    throw std::invalid_argument(std::string(what) + ": the rectangle is empty or leaves the image");
+}
+}  // namespace
+
+void Film::readPixels(const TileRect& r, Color* sums, float* lumOdd, uint32_t* counts) const {
+  checkInside(r, width_, height_, "Film::readPixels");
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  const size_t w = size_t(r.x1 - r.x0);
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      const Pixel& p = pixels_[index(x, y)];
+      const size_t j = size_t(y - r.y0) * w + size_t(x - r.x0);
+      sums[j] = p.sum;
+      lumOdd[j] = p.lumOdd;
+      counts[j] = p.count;
+    }
+}
+
+void Film::writePixels(const TileRect& r, const Color* sums, const float* lumOdd, const uint32_t* counts) {
+  checkInside(r, width_, height_, "Film::writePixels");
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  const size_t w = size_t(r.x1 - r.x0);
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      Pixel& p = pixels_[index(x, y)];
+      const size_t j = size_t(y - r.y0) * w + size_t(x - r.x0);
+      p.sum = sums[j];
+      p.lumOdd = lumOdd[j];
+      p.count = counts[j];
+    }
 }
 
 uint32_t Film::samples(int x, int y) const {

@@ -66,6 +66,13 @@ class Film {
     visit(tile, [&](int x, int y, const Pixel& p) { f(x, y, moment(p)); });
   }
   uint32_t samples(int x, int y) const;
+  // Whether `rect` is a union of whole tiles of the grid (corners on the grid or the image's
+  // edge, inside the image, not empty): what a region render takes.
+  bool isTileAligned(const TileRect& rect) const;
+  // The raw per-pixel data of a rectangle inside the image, row-major within it (for film_region.h):
+  // read whole tiles only (the film's lock), written over what was there.
+  void readPixels(const TileRect& rect, Color* sums, float* lumOdd, uint32_t* counts) const;
+  void writePixels(const TileRect& rect, const Color* sums, const float* lumOdd, const uint32_t* counts);
   // Asks the CPU to fetch a tile's block into its cache (a hint: call it before rendering the
   // tile, so adding the tile does not wait for memory).
   void prefetchTile(const TileRect& tile) const {

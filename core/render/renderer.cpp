@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <stdexcept>
 #include <thread>
 
 #include "core/render/error_estimate.h"
@@ -56,12 +57,24 @@ class FlushToZero {
 
 }  // namespace
 
+int renderPassCount(int spp) { return spp > 0 ? int(passSizes(uint32_t(spp)).size()) : 0; }
+
 Renderer::Renderer(const PreparedScene& scene, RenderOptions options)
     : scene_(scene),
       options_(std::move(options)),
       film_(scene.image().width, scene.image().height, options_.tileSize),
       tiles_(film_.tiles()) {
   const int w = film_.width(), h = film_.height();
+  int64_t pixels = int64_t(w) * h;
+  if (const auto& r = options_.region) {
+    if (!film_.isTileAligned(*r))
+      throw std::invalid_argument("Renderer: the region is not a union of whole tiles of the frame");
+    if (scene.settings().targetError)
+      throw std::invalid_argument("Renderer: an adaptive render (target_error) cannot render a region");
+    const auto outside = [&](const TileRect& t) { return t.x0 < r->x0 || t.x0 >= r->x1 || t.y0 < r->y0 || t.y0 >= r->y1; };
+    tiles_.erase(std::remove_if(tiles_.begin(), tiles_.end(), outside), tiles_.end());
+    pixels = r->area();
+  }
   replicates_ = honestEstimate() && scene.settings().sampler != SamplerType::Random ? 2 : 1;
   uint32_t first = 0;
   for (uint32_t n : passSizes(uint32_t(scene.settings().spp))) {
@@ -71,7 +84,7 @@ Renderer::Renderer(const PreparedScene& scene, RenderOptions options)
   if (options_.threads <= 0) options_.threads = int(std::max(1u, std::thread::hardware_concurrency()));
   active_.assign(size_t(w) * h, 1);
   tileErrors_.assign(tiles_.size(), ErrorSums{0, 0, 0, false});  // nothing known before a tile is added
-  samplesPlanned_ = int64_t(w) * h * scene.settings().spp;
+  samplesPlanned_ = pixels * scene.settings().spp;
   samplesExpected_ = samplesPlanned_.load();
   expectedKnown_ = !scene.settings().targetError;
 }
@@ -101,7 +114,8 @@ bool Renderer::shouldStop(bool firstPass) const {
 }
 
 [[gnu::always_inline]] inline Ray Renderer::cameraRay(int x, int y, const PixelSampler& sampler) const {
-  // One sample per pixel is the pixel centre (no anti-aliasing, as the seed's figure 3a).
+  // One sample per pixel is the pixel centre: no anti-aliasing (scenes/two_mirrors.json, against
+  // two_mirrors_aa.json).
   const Vec2 j = scene_.settings().spp == 1 ? Vec2(0.5f, 0.5f) : sampler.pixel2D();
   return scene_.camera().generate(float(x) + j.x, float(y) + j.y);
 }

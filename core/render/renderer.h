@@ -48,11 +48,19 @@ struct RenderOptions {
   int threads = 0;  // 0: one per hardware thread
   int tileSize = 16;
   // Camera rays of 8 neighbouring pixels traced as one coherent packet (rtcIntersect8) instead of
-  // one by one; see the README's Performance section for when each is faster.
+  // one by one; faster in every case measured (docs/performance.md, "Against bare Embree").
   bool cameraPackets = true;
   std::function<void(const RenderProgress&)> onProgress;  // called from render threads, serialised
   const std::atomic<bool>* cancel = nullptr;
+  // Render only this tile-aligned rectangle of the frame (Film::isTileAligned; piece_plan.h): its
+  // pixels get exactly the samples a render of the whole frame gives them, the rest of the film
+  // stays empty, and progress counts the region's samples. Not with render.target_error (whose
+  // stopping rule reads the whole image): the constructor throws std::invalid_argument.
+  std::optional<TileRect> region;
 };
+
+// The passes a render of `spp` samples per pixel takes (sizes 1, 1, 2, 4, ... up to 16 each).
+int renderPassCount(int spp);
 
 class Renderer {
  public:
@@ -99,7 +107,7 @@ class Renderer {
   const PreparedScene& scene_;
   RenderOptions options_;
   Film film_;
-  const std::vector<TileRect>& tiles_;  // the film's grid
+  std::vector<TileRect> tiles_;  // the tiles of the film's grid this render samples (all, or the region's)
   // Stratified patterns per pixel: 2 independent ones when the error estimate must be honest.
   uint32_t replicates_ = 1;
   std::vector<Pass> passes_;

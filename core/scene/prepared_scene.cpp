@@ -1,14 +1,8 @@
 #include "core/scene/prepared_scene.h"
 
+#include <type_traits>
+
 namespace specula {
-namespace {
-
-template <class... Fs>
-struct Overloaded : Fs... { using Fs::operator()...; };
-template <class... Fs>
-Overloaded(Fs...) -> Overloaded<Fs...>;
-
-}  // namespace
 
 PreparedScene::PreparedScene(const SceneDesc& desc, size_t maxBuildBytes)
     : image_(desc.image),
@@ -27,38 +21,34 @@ PreparedScene::PreparedScene(const SceneDesc& desc, size_t maxBuildBytes)
   for (int i = 0; i < int(desc.objects.size()); ++i) {
     const ObjectDesc& obj = desc.objects[i];
     objectMaterials_.push_back(obj.material);
-    std::visit(Overloaded{
-                   [&](const SphereDesc& s) { geometry.spheres.add(Sphere(s.center, s.radius), i); },
-                   [&](const EllipsoidDesc& e) {
-                     geometry.ellipsoids.add(Ellipsoid(e.center, e.axes[0], e.axes[1], e.axes[2]), i);
-                   },
-                   [&](const PlaneDesc& p) { geometry.planes.add(Plane(p.point, p.normal, p.uAxis, p.uvScale), i); },
-                   [&](const RectangleDesc& r) { geometry.rectangles.add(Rectangle(r.corner, r.edgeU, r.edgeV), i); },
-                   [&](const MeshDesc& m) {
-                     geometry.meshes.push_back(m.mesh);
-                     geometry.meshObjects.push_back(i);
-                   },
-               },
-               obj.shape);
+    std::visit(
+        [&](const auto& d) {
+          using Desc = std::decay_t<decltype(d)>;
+          if constexpr (std::is_same_v<Desc, MeshDesc>) {
+            geometry.meshes.push_back(d.mesh);
+            geometry.meshObjects.push_back(i);
+          } else {
+            using Shape = ShapeOf<Desc>;
+            geometry.group<Shape>().add(Shape(d), i);
+          }
+        },
+        obj.shape);
   }
-  features_.userGeometry = !geometry.spheres.empty() || !geometry.ellipsoids.empty() ||
-                           !geometry.planes.empty() || !geometry.rectangles.empty();
+  features_.userGeometry = geometry.hasAnalytic();
 
   for (const LightDesc& light : desc.lights) {
-    std::visit(Overloaded{
-                   [&](const PointLightDesc& p) { pointLights_.push_back({p.position, p.intensity}); },
-                   [&](const DirectionalLightDesc& d) {
-                     directionalLights_.push_back({-normalize(d.direction), d.irradiance});
-                   },
-                   [&](const AreaLightDesc& a) {
-                     const int id = int(areaLights_.size());
-                     areaLights_.push_back({Rectangle(a.corner, a.edgeU, a.edgeV), a.radiance, a.twoSided});
-                     if (a.visible) geometry.areaLights.add(areaLights_.back().shape, id);
-                   },
-               },
-               light);
+    std::visit(
+        [&](const auto& d) {
+          using Light = TypeWithDesc<LightTypes, std::decay_t<decltype(d)>>;
+          std::vector<Light>& ofType = lights_.of<Light>();
+          ofType.emplace_back(d);
+          if constexpr (Light::kSeenByRays) {
+            if (ofType.back().visible) geometry.areaLights.add(ofType.back().shape, int(ofType.size()) - 1);
+          }
+        },
+        light);
   }
-  features_.areaLights = !areaLights_.empty();
+  features_.areaLights = !areaLights().empty();
   embree_ = std::make_unique<EmbreeScene>(std::move(geometry), maxBuildBytes);
 }
 

@@ -6,19 +6,11 @@
 #include <vector>
 
 #include "core/embree/embree_scene.h"
-#include "core/geometry/rectangle.h"
 #include "core/render/camera.h"
+#include "core/scene/lights.h"
 #include "core/scene/scene_desc.h"
 
 namespace specula {
-
-struct PointLight { Vec3 position; Color intensity; };
-struct DirectionalLight { Vec3 towardLight; Color irradiance; };  // unit vector against travel
-struct AreaLight {
-  Rectangle shape;
-  Color radiance;
-  bool twoSided;
-};
 
 struct SceneFeatures {
   bool transmission = false;  // any material with transmit > 0: shadow rays must see through
@@ -41,9 +33,9 @@ class PreparedScene {
   const std::vector<Material>& materials() const { return materials_; }
   const std::vector<Texture>& textures() const { return textures_; }
   const std::vector<int>& objectMaterials() const { return objectMaterials_; }
-  const std::vector<PointLight>& pointLights() const { return pointLights_; }
-  const std::vector<DirectionalLight>& directionalLights() const { return directionalLights_; }
-  const std::vector<AreaLight>& areaLights() const { return areaLights_; }
+  const LightSet& lights() const { return lights_; }
+  // The lights that camera rays see, indexed by the light index of a HitTarget::Kind::AreaLight hit.
+  const std::vector<AreaLight>& areaLights() const { return lights_.of<AreaLight>(); }
   const SceneFeatures& features() const { return features_; }
   // For benchmarks: trace as if the scene used every feature (the general shadow-ray walk through
   // transmissive surfaces, and so on), to measure what skipping unused features saves.
@@ -59,9 +51,7 @@ class PreparedScene {
   std::vector<Material> materials_;
   std::vector<Texture> textures_;
   std::vector<int> objectMaterials_;
-  std::vector<PointLight> pointLights_;
-  std::vector<DirectionalLight> directionalLights_;
-  std::vector<AreaLight> areaLights_;  // index = area-light id seen in HitTarget
+  LightSet lights_;
   SceneFeatures features_;
   std::unique_ptr<EmbreeScene> embree_;
 };

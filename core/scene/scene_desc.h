@@ -1,14 +1,15 @@
 #pragma once
 // The renderer's input: a scene fully resolved and validated (api/ fills it from JSON; core never
-// sees JSON). Defaults here are the defaults of shared/scene-format.md.
+// sees JSON). Defaults here are the defaults of docs/scene-format.md.
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
-#include "core/geometry/triangle_mesh.h"
+#include "core/geometry/shape_list.h"
 #include "core/image/tonemap.h"
+#include "core/scene/lights.h"
 #include "core/math/vec.h"
 #include "core/shading/texture.h"
 
@@ -22,9 +23,6 @@ struct ImageSettings {
 };
 
 enum class SamplerType { Random, Stratified, Sobol };
-// How rectangular area lights are sampled: uniformly in solid angle (Urena et al. 2013; falls back
-// to area sampling for parallelograms and tiny or huge solid angles) or uniformly in area.
-enum class LightSampling { SolidAngle, Area };
 
 struct RenderSettings {
   int spp = 16;
@@ -63,26 +61,10 @@ struct Material {
   int normalMap = -1;      // texture index, texels in raw [0,1]
 };
 
-struct SphereDesc { Vec3 center; float radius = 1; };
-struct EllipsoidDesc { Vec3 center; Vec3 axes[3]; };
-struct PlaneDesc { Vec3 point, normal{0, 1, 0}, uAxis{0, 0, 0}; Vec2 uvScale{1, 1}; };
-struct RectangleDesc { Vec3 corner, edgeU, edgeV; };
-struct MeshDesc { TriangleMesh mesh; };  // already transformed into world space
-
 struct ObjectDesc {
-  std::variant<SphereDesc, EllipsoidDesc, PlaneDesc, RectangleDesc, MeshDesc> shape;
+  ShapeDesc shape;  // one of the closed set of core/geometry/shape_list.h
   int material = 0;  // index into SceneDesc::materials
 };
-
-struct PointLightDesc { Vec3 position; Color intensity{1.0f}; };              // W/sr
-struct DirectionalLightDesc { Vec3 direction{0, -1, 0}; Color irradiance{1.0f}; };
-struct AreaLightDesc {
-  Vec3 corner, edgeU, edgeV;
-  Color radiance{1.0f};
-  bool twoSided = false;
-  bool visible = true;
-};
-using LightDesc = std::variant<PointLightDesc, DirectionalLightDesc, AreaLightDesc>;
 
 struct SceneDesc {
   ImageSettings image;
@@ -92,7 +74,7 @@ struct SceneDesc {
   std::vector<Texture> textures;
   std::vector<Material> materials;
   std::vector<ObjectDesc> objects;
-  std::vector<LightDesc> lights;
+  std::vector<LightDesc> lights;  // one of the closed set of core/scene/lights.h
 };
 
 }  // namespace specula

@@ -1,6 +1,7 @@
 #include "core/shading/integrator.h"
 
 #include <limits>
+#include <type_traits>
 
 #include "core/shading/blinn_phong.h"
 #include "core/shading/fresnel.h"
@@ -17,6 +18,10 @@ constexpr int kMaxShadowCrossings = 64;
 }  // namespace
 
 struct Integrator::Shading {
+  // ngF, nsF and rho are filled in by shade() once known. The hit is referred to, not held: a
+  // struct holding the SurfaceHit made GCC 12 clear all of it with rep stos on every hit.
+  Shading(const SurfaceHit& surface, Vec3 towardViewer, const Material& m)
+      : hit(surface), wo(towardViewer), material(&m) {}
   const SurfaceHit& hit;
   Vec3 ngF;  // geometric normal on the viewer's side
   Vec3 nsF;  // shading normal on the viewer's side (normal-mapped, corrected)
@@ -50,18 +55,16 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
   const HitRecord& rec = *hit;
   const HitTarget target = embree.target(rec);
   if (target.kind == HitTarget::Kind::AreaLight) {
-    const AreaLight& light = scene_.areaLights()[target.index];
-    const bool front = dot(ray.d, light.shape.normal()) < 0.0f;
-    return (front || light.twoSided) ? light.radiance : Color(0.0f);
+    return scene_.areaLights()[target.index].emitted(ray.d);
   }
 
   const Material& m = scene_.materials()[scene_.objectMaterials()[target.index]];
   const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;  // only textures read uv
-  // The hit is built in place and referred to (an aggregate holding it made GCC clear the whole
-  // struct with rep stos before every surface() call).
+  // Built in place and referred to by Shading (see there). The loads of its vectors are kept
+  // apart (loadSeparately, core/math/vec.h).
   const SurfaceHit surface = embree.surface(rec, ray, m.normalMap >= 0, uvs);
   const Vec3 ng = loadSeparately(surface.ng);
-  Shading sh{surface, {}, {}, -loadSeparately(ray.d), {}, &m};
+  Shading sh(surface, -loadSeparately(ray.d), m);
   const bool outside = dot(sh.wo, ng) >= 0.0f;
   sh.ngF = negateIf(ng, !outside);
   Vec3 ns = loadSeparately(surface.ns);
@@ -112,47 +115,38 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
 Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats) const {
   const Material& m = *sh.material;
   const Vec3 p = sh.hit.p;
-  Color sum(0.0f);
+  const RenderSettings& settings = scene_.settings();
+  const LightSampleSettings how{uint32_t(settings.lightSamples), settings.lightSampling};
   auto brdf = [&](Vec3 wi) { return blinnPhong(sh.rho, m.specular, m.shininess, sh.nsF, sh.wo, wi); };
-
-  for (const PointLight& light : scene_.pointLights()) {
-    const Vec3 toLight = light.position - p;
-    const float d2 = lengthSquared(toLight);
-    if (!(d2 > 0.0f)) continue;
-    const Vec3 wi = toLight / std::sqrt(d2);
-    const float cosS = dot(sh.nsF, wi);
-    if (cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
-    const float v = visibilityTo(sh, light.position, stats);
-    if (v > 0.0f) sum += brdf(wi) * light.intensity * (cosS / d2 * v);
-  }
-  for (const DirectionalLight& light : scene_.directionalLights()) {
-    const Vec3 wi = light.towardLight;
-    const float cosS = dot(sh.nsF, wi);
-    if (cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
-    const Ray ray{offsetRayOrigin(p, sh.hit.pError, sh.hit.ng, wi), wi};
-    const float v = visibility(ray, kInf, stats);
-    if (v > 0.0f) sum += brdf(wi) * light.irradiance * (cosS * v);
-  }
-  const auto& areas = scene_.areaLights();
-  const uint32_t count = uint32_t(scene_.settings().lightSamples);
-  for (int li = 0; li < int(areas.size()); ++li) {
-    const AreaLight& light = areas[li];
-    const RectangleLightSampler lightSampler(light.shape, light.twoSided, p, scene_.settings().lightSampling);
-    if (!lightSampler.lit()) continue;
-    Color acc(0.0f);
-    for (uint32_t j = 0; j < count; ++j) {
-      Vec3 y;
-      float w;
-      if (!lightSampler.sample(sampler.get2D(lightDimension(li, pathId), j, count), y, w)) continue;
-      const Vec3 wi = safeNormalize(y - p, Vec3(0.0f));
-      const float cosS = dot(sh.nsF, wi);
-      if (cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
-      const float v = visibilityTo(sh, y, stats);
-      if (v > 0.0f) acc += brdf(wi) * light.radiance * (cosS * w * v);
+  Color sum(0.0f);
+  int sampledLight = 0;  // among the lights that draw random numbers: picks their sample dimensions
+  scene_.lights().forEachType([&](const auto& lights) {
+    using Light = typename std::decay_t<decltype(lights)>::value_type;
+    for (const Light& light : lights) {
+      const int dimension = Light::kDelta ? 0 : sampledLight++;
+      const auto at = light.at(p, how);
+      if (!at.lit()) continue;
+      const uint32_t count = at.count();
+      Color acc(0.0f);
+      for (uint32_t j = 0; j < count; ++j) {
+        LightSample s;
+        const Vec2 u = Light::kDelta ? Vec2(0.5f, 0.5f) : sampler.get2D(lightDimension(dimension, pathId), j, count);
+        if (!at.sample(u, s)) continue;
+        const Vec3 wi = loadSeparately(s.wi);  // just stored by sample() (core/math/vec.h)
+        const float cosS = dot(sh.nsF, wi);
+        if (cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
+        const float v = s.atInfinity ? visibilityAlong(sh, wi, stats) : visibilityTo(sh, loadSeparately(s.point), stats);
+        if (v > 0.0f) acc += brdf(wi) * loadSeparately(s.radiance) * (cosS * s.scale * v);
+      }
+      sum += Light::kDelta ? acc : acc / float(count);
     }
-    sum += acc / float(count);
-  }
+  });
   return sum;
+}
+
+float Integrator::visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const {
+  const Ray ray{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wi), wi};
+  return visibility(ray, kInf, stats);
 }
 
 float Integrator::visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const {

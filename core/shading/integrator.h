@@ -1,5 +1,5 @@
 #pragma once
-// The Whitted integrator of shared/scene-format.md:
+// The Whitted integrator of the scene format (docs/scene-format.md, "materials"):
 //   L = (1 - r - t) direct + r L(mirror) + t L(refracted),
 // with exact Fresnel when asked, total internal reflection, transparent shadows (product of the
 // transmit weights crossed) and area lights sampled light_samples times per shading point.
@@ -29,6 +29,8 @@ class Integrator {
   Color shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
               const PixelSampler& sampler, TraceStats& stats) const;
   Color direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats) const;
+  // Fraction of light that reaches the shading point from infinitely far along the unit `wi`.
+  float visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const;
   // Fraction of light that reaches the shading point from `target` (a point on a light).
   float visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const;
   // Fraction of light that passes along the ray for t in [0, tmax].

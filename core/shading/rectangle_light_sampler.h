@@ -5,9 +5,13 @@
 // weight = A cos_l / d^2. Parallelograms, tiny solid angles (< 1e-3 sr) and points very close to
 // the light's plane use area sampling, where the spherical construction loses precision.
 #include "core/geometry/rectangle.h"
-#include "core/scene/scene_desc.h"
 
 namespace specula {
+
+// Uniformly in solid angle (Urena et al. 2013; falls back to area sampling for parallelograms and
+// tiny or huge solid angles) or uniformly in area. The scene's "light_sampling" (an addition to
+// the contract).
+enum class LightSampling { SolidAngle, Area };
 
 class RectangleLightSampler {
  public:

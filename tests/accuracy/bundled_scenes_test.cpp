@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "api/scene_loader.h"
-#include "core/render/renderer.h"
+#include "support/scene_builders.h"
 
 namespace specula {
 namespace {
@@ -30,16 +30,11 @@ TEST(BundledScenesTest, EveryBundledSceneRendersFinitePixels) {
     desc.image.width = 96;
     desc.image.height = std::max(1, int(float(desc.image.height) * scale));
     desc.render.spp = std::min(desc.render.spp, 2);
-    const PreparedScene scene(desc);
-    RenderOptions opt;
-    opt.threads = 2;
-    Renderer r(scene, opt);
-    const RenderStats stats = r.run();
-    EXPECT_EQ(stats.status, RenderStatus::Completed);
-    EXPECT_GT(stats.rays, uint64_t(desc.image.width) * desc.image.height);
-    const FloatImage img = r.film().image();
+    const test::RenderResult out = test::render(desc);
+    EXPECT_EQ(out.stats.status, RenderStatus::Completed);
+    EXPECT_GT(out.stats.rays, uint64_t(desc.image.width) * desc.image.height);
     float lo = 1e30f, hi = -1e30f;
-    for (float v : img.rgb) {
+    for (float v : out.image.rgb) {
       ASSERT_TRUE(std::isfinite(v));
       ASSERT_GE(v, 0.0f);
       lo = std::min(lo, v);

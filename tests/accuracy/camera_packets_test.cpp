@@ -5,21 +5,15 @@
 
 #include <cmath>
 
-#include "core/render/renderer.h"
 #include "support/scene_builders.h"
 
 namespace specula {
 namespace {
 
 std::vector<float> render(const SceneDesc& desc, bool packets, int tileSize, int threads) {
-  const PreparedScene scene(desc);
-  RenderOptions opt;
-  opt.threads = threads;
-  opt.tileSize = tileSize;
+  RenderOptions opt = test::renderOptions(threads, tileSize);
   opt.cameraPackets = packets;
-  Renderer r(scene, opt);
-  r.run();
-  return r.film().image().rgb;
+  return test::render(desc, opt).image.rgb;
 }
 
 // A bumpy latitude-longitude sphere of 2 * rings * segs triangles, with vertex normals.

@@ -2,44 +2,15 @@
 // tile size; a different seed gives a different (noisy) image.
 #include <gtest/gtest.h>
 
-#include "core/render/renderer.h"
 #include "support/scene_builders.h"
 
 namespace specula {
 namespace {
 
-SceneDesc noisyScene() {
-  SceneDesc s = test::baseScene(37, 29);  // sizes that do not divide into tiles
-  s.camera.position = {0, 2, 5};
-  s.camera.lookAt = {0, 0.5f, 0};
-  s.camera.up = {0, 1, 0};
-  s.render.spp = 5;
-  s.render.lightSamples = 3;
-  s.render.sampler = SamplerType::Stratified;
-  test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, test::diffuse(0.7f)));
-  Material glass;
-  glass.transmit = 0.7f;
-  glass.reflect = 0.1f;
-  glass.fresnel = true;
-  test::addSphere(s, {-0.6f, 0.5f, 0}, 0.5f, test::addMaterial(s, glass));
-  test::addSphere(s, {0.7f, 0.5f, 0}, 0.5f, test::addMaterial(s, test::diffuse(0.4f)));
-  AreaLightDesc a;
-  a.corner = {-1, 3, -1};
-  a.edgeU = {2, 0, 0};
-  a.edgeV = {0, 0, 2};
-  a.radiance = Color(5.0f);
-  s.lights.push_back(a);
-  return s;
-}
+SceneDesc noisyScene() { return test::noisyScene(37, 29); }  // sizes that do not divide into tiles
 
 std::vector<float> render(const SceneDesc& desc, int threads, int tileSize) {
-  const PreparedScene scene(desc);
-  RenderOptions opt;
-  opt.threads = threads;
-  opt.tileSize = tileSize;
-  Renderer r(scene, opt);
-  r.run();
-  return r.film().image().rgb;
+  return test::render(desc, test::renderOptions(threads, tileSize)).image.rgb;
 }
 
 TEST(DeterminismTest, SameImageOnAnyThreadCountAndTileSize) {

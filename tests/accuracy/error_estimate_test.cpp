@@ -6,7 +6,6 @@
 
 #include <cmath>
 
-#include "core/render/renderer.h"
 #include "support/scene_builders.h"
 
 namespace specula {
@@ -22,30 +21,10 @@ SceneDesc softShadowScene() {
   test::addPlane(s, {0, 0, 0}, {0, 1, 0}, floor);
   test::addSphere(s, {-1.1f, 0.8f, 0}, 0.8f, test::addMaterial(s, test::diffuse(0.5f)));
   test::addSphere(s, {1.1f, 0.8f, 0.3f}, 0.8f, test::addMaterial(s, test::diffuse(0.3f)));
-  AreaLightDesc a;
-  a.corner = {-1.5f, 3.5f, -1};
-  a.edgeU = {3, 0, 0};
-  a.edgeV = {0, 0, 2};
-  a.radiance = Color(4.0f);
+  AreaLightDesc a = test::areaLight({-1.5f, 3.5f, -1}, {3, 0, 0}, {0, 0, 2}, Color(4.0f));
   a.visible = false;
   s.lights.push_back(a);
   return s;
-}
-
-struct Rendered {
-  FloatImage image;
-  RenderStats stats;
-};
-
-Rendered render(const SceneDesc& d) {
-  const PreparedScene scene(d);
-  RenderOptions opt;
-  opt.threads = 2;
-  Renderer r(scene, opt);
-  Rendered out;
-  out.stats = r.run();
-  out.image = r.film().image();
-  return out;
 }
 
 double trueRelativeRmse(const FloatImage& img, const FloatImage& ref) {
@@ -66,7 +45,7 @@ const FloatImage& reference() {
     d.render.spp = 2048;  // its error adds < 2% (in quadrature) to the 64 spp errors compared
     d.render.sampler = SamplerType::Sobol;
     d.render.seed = 999;
-    return render(d).image;
+    return test::render(d).image;
   }();
   return ref;
 }
@@ -76,7 +55,7 @@ TEST(ErrorEstimateTest, RandomSamplingEstimateIsWithinFactorOneAndAHalf) {
     SceneDesc d = softShadowScene();
     d.render.sampler = SamplerType::Random;
     d.render.spp = spp;
-    const Rendered r = render(d);
+    const test::RenderResult r = test::render(d);
     const double truth = trueRelativeRmse(r.image, reference());
     const double est = r.stats.estimatedRelError;
     EXPECT_GT(est, truth / 1.5) << "spp " << spp << " estimate " << est << " true " << truth;
@@ -88,7 +67,7 @@ TEST(ErrorEstimateTest, NoEstimateWhereItWouldNotBeHonest) {
   // Halves of one stratified pattern overestimate 2-3x: a plain stratified render reports none.
   SceneDesc d = softShadowScene();
   d.render.spp = 8;
-  EXPECT_EQ(render(d).stats.estimatedRelError, -1.0);
+  EXPECT_EQ(test::render(d).stats.estimatedRelError, -1.0);
 }
 
 TEST(ErrorEstimateTest, AdaptiveRendersReachTheirTargetWithFewerSamplesAndReportHonestly) {
@@ -98,7 +77,7 @@ TEST(ErrorEstimateTest, AdaptiveRendersReachTheirTargetWithFewerSamplesAndReport
       d.render.spp = 512;
       d.render.sampler = type;
       d.render.targetError = target;
-      const Rendered r = render(d);
+      const test::RenderResult r = test::render(d);
       const double truth = trueRelativeRmse(r.image, reference());
       const double est = r.stats.estimatedRelError;
       SCOPED_TRACE("sampler " + std::to_string(int(type)) + " target " + std::to_string(target) + ": estimate " +

@@ -5,20 +5,10 @@
 
 #include <cmath>
 
-#include "core/render/renderer.h"
 #include "support/scene_builders.h"
 
 namespace specula {
 namespace {
-
-FloatImage renderImage(const SceneDesc& desc) {
-  const PreparedScene scene(desc);
-  RenderOptions opt;
-  opt.threads = 2;
-  Renderer r(scene, opt);
-  r.run();
-  return r.film().image();
-}
 
 TEST(IntegratorRulesTest, BlinnPhongLobeMatchesTheNormalisedFormula) {
   SceneDesc s = test::baseScene(32, 32);
@@ -31,7 +21,7 @@ TEST(IntegratorRulesTest, BlinnPhongLobeMatchesTheNormalisedFormula) {
   test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, m));
   const Vec3 dir = normalize(Vec3(0.2f, -1, -0.9f));
   s.lights.push_back(DirectionalLightDesc{dir, Color(2.0f)});
-  const FloatImage img = renderImage(s);
+  const FloatImage img = test::renderScene(s);
   const Camera cam(s.camera, 32, 32);
   for (int y = 0; y < 32; y += 3)
     for (int x = 0; x < 32; x += 3) {
@@ -67,7 +57,7 @@ double shadowedRadiance(const std::vector<float>& transmits, bool sphere) {
   s.lights.push_back(DirectionalLightDesc{{0, -1, 0}, Color(M_PI)});
   s.camera.position = {0, 0.5f, 0.001f};  // below the blockers, looking down at the plane
   s.camera.fovDeg = 10;
-  return renderImage(s).at(4, 4).x;
+  return test::renderScene(s).at(4, 4).x;
 }
 
 TEST(IntegratorRulesTest, TransparentShadowsMultiplyTransmitWeights) {
@@ -94,10 +84,10 @@ SceneDesc mirrorSphere(float reflect, int maxDepth, float minWeight) {
 }
 
 TEST(IntegratorRulesTest, MaxDepthAndMinWeightStopSecondaryRays) {
-  EXPECT_NEAR(renderImage(mirrorSphere(1.0f, 0, 0.001f)).at(8, 8).x, 0.0f, 1e-7);  // no bounce allowed
-  EXPECT_NEAR(renderImage(mirrorSphere(1.0f, 1, 0.001f)).at(8, 8).x, 0.8f, 1e-6);
-  EXPECT_NEAR(renderImage(mirrorSphere(0.5f, 1, 0.6f)).at(8, 8).x, 0.0f, 1e-7);   // weight 0.5 < 0.6
-  EXPECT_NEAR(renderImage(mirrorSphere(0.5f, 1, 0.4f)).at(8, 8).x, 0.4f, 1e-6);
+  EXPECT_NEAR(test::renderScene(mirrorSphere(1.0f, 0, 0.001f)).at(8, 8).x, 0.0f, 1e-7);  // no bounce allowed
+  EXPECT_NEAR(test::renderScene(mirrorSphere(1.0f, 1, 0.001f)).at(8, 8).x, 0.8f, 1e-6);
+  EXPECT_NEAR(test::renderScene(mirrorSphere(0.5f, 1, 0.6f)).at(8, 8).x, 0.0f, 1e-7);   // weight 0.5 < 0.6
+  EXPECT_NEAR(test::renderScene(mirrorSphere(0.5f, 1, 0.4f)).at(8, 8).x, 0.4f, 1e-6);
 }
 
 TEST(IntegratorRulesTest, VisibleAreaLightShowsRadianceFromTheFrontOnly) {
@@ -107,18 +97,15 @@ TEST(IntegratorRulesTest, VisibleAreaLightShowsRadianceFromTheFrontOnly) {
     s.camera.up = {0, 1, 0};
     s.camera.fovDeg = 10;
     s.background = Color(0.1f);
-    AreaLightDesc a;
-    a.corner = {-2, -2, 0};
-    a.edgeU = {4, 0, 0};
-    a.edgeV = {0, 4, 0};  // normal +z: faces the camera
-    a.radiance = Color(3.0f);
+    // Normal +z: faces the camera.
+    AreaLightDesc a = test::areaLight({-2, -2, 0}, {4, 0, 0}, {0, 4, 0}, Color(3.0f));
     a.twoSided = twoSided;
     s.lights.push_back(a);
-    EXPECT_NEAR(renderImage(s).at(4, 4).x, 3.0f, 1e-6);
+    EXPECT_NEAR(test::renderScene(s).at(4, 4).x, 3.0f, 1e-6);
     s.camera.position = {0, 0, -3};  // from behind
-    EXPECT_NEAR(renderImage(s).at(4, 4).x, twoSided ? 3.0f : 0.0f, 1e-6);
+    EXPECT_NEAR(test::renderScene(s).at(4, 4).x, twoSided ? 3.0f : 0.0f, 1e-6);
     std::get<AreaLightDesc>(s.lights[0]).visible = false;
-    EXPECT_NEAR(renderImage(s).at(4, 4).x, 0.1f, 1e-6);
+    EXPECT_NEAR(test::renderScene(s).at(4, 4).x, 0.1f, 1e-6);
   }
 }
 

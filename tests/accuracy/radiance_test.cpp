@@ -1,11 +1,10 @@
-// Radiance against closed forms (shared/NUMERICS.md): a diffuse plane under a point light and a
+// Radiance against closed forms (docs/numerics.md, "Closed forms the tests use"): a diffuse plane under a point light and a
 // directional light, per pixel; an unoccluded rectangular area light over a diffuse plane against
 // Lambert's polygon irradiance.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/render/renderer.h"
 #include "support/closed_forms.h"
 #include "support/scene_builders.h"
 
@@ -14,15 +13,7 @@ namespace {
 
 using test::planeHit;
 using test::polygonIrradiance;
-
-FloatImage renderImage(const SceneDesc& desc, int threads = 2) {
-  const PreparedScene scene(desc);
-  RenderOptions opt;
-  opt.threads = threads;
-  Renderer r(scene, opt);
-  r.run();
-  return r.film().image();
-}
+using test::renderScene;
 
 TEST(RadianceTest, DiffusePlaneUnderPointLightMatchesInverseSquareLaw) {
   SceneDesc s = test::baseScene(48, 48);
@@ -30,7 +21,7 @@ TEST(RadianceTest, DiffusePlaneUnderPointLightMatchesInverseSquareLaw) {
   test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, test::diffuse(rho)));
   const Vec3 lightPos(0.7f, 2.0f, -0.3f);
   s.lights.push_back(PointLightDesc{lightPos, Color(intensity)});
-  const FloatImage img = renderImage(s);
+  const FloatImage img = renderScene(s);
   const Camera cam(s.camera, 48, 48);
   int checked = 0;
   for (int y = 0; y < 48; ++y)
@@ -52,7 +43,7 @@ TEST(RadianceTest, DiffusePlaneUnderDirectionalLightIsRhoOverPiECos) {
   test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, test::diffuse(rho)));
   const Vec3 dir = normalize(Vec3(1, -2, 0.5f));
   s.lights.push_back(DirectionalLightDesc{dir, Color(e)});
-  const FloatImage img = renderImage(s);
+  const FloatImage img = renderScene(s);
   const double expected = rho / M_PI * e * (-dir.y);
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x) EXPECT_NEAR(img.at(x, y).y, expected, 1e-5 * expected);
@@ -63,15 +54,12 @@ TEST(RadianceTest, AreaLightOverDiffusePlaneConvergesToPolygonIrradiance) {
   s.camera.position = {0, 3, 0.001f};
   const float rho = 0.5f, L = 4.0f;
   test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, test::diffuse(rho)));
-  AreaLightDesc a;
-  a.corner = {-0.5f, 1.0f, -0.4f};
-  a.edgeU = {1.0f, 0, 0};  // edge_u x edge_v points down (-y): emits towards the plane
-  a.edgeV = {0, 0, 0.8f};
-  a.radiance = Color(L);
+  // edge_u x edge_v points down (-y): emits towards the plane.
+  AreaLightDesc a = test::areaLight({-0.5f, 1.0f, -0.4f}, {1.0f, 0, 0}, {0, 0, 0.8f}, Color(L));
   a.visible = false;  // keep the camera's view of the plane unobstructed
   s.lights.push_back(a);
   s.render.lightSamples = 1024;
-  const FloatImage img = renderImage(s);
+  const FloatImage img = renderScene(s);
   const Camera cam(s.camera, 24, 24);
   const std::vector<Vec3> verts = {a.corner, a.corner + a.edgeU, a.corner + a.edgeU + a.edgeV, a.corner + a.edgeV};
   double worst = 0;
@@ -96,7 +84,7 @@ TEST(RadianceTest, MirrorSphereInUniformBackgroundIsTheBackground) {
   mirror.reflect = 1.0f;
   test::addSphere(s, {0, 0, 0}, 1.0f, test::addMaterial(s, mirror));
   s.render.spp = 4;
-  const FloatImage img = renderImage(s);
+  const FloatImage img = renderScene(s);
   for (int y = 0; y < 40; ++y)
     for (int x = 0; x < 40; ++x) {
       const Color c = img.at(x, y);
@@ -107,7 +95,7 @@ TEST(RadianceTest, MirrorSphereInUniformBackgroundIsTheBackground) {
   // The sphere is really there: a half mirror over black diffuse shows half the background.
   s.materials[0].reflect = 0.5f;
   s.materials[0].color.constant = Color(0.0f);
-  EXPECT_NEAR(renderImage(s).at(20, 20).x, 0.35f, 1e-6);
+  EXPECT_NEAR(renderScene(s).at(20, 20).x, 0.35f, 1e-6);
 }
 
 TEST(RadianceTest, FresnelGlassSphereInUniformBackgroundIsTheBackground) {
@@ -122,14 +110,14 @@ TEST(RadianceTest, FresnelGlassSphereInUniformBackgroundIsTheBackground) {
   glass.fresnel = true;
   glass.ior = 1.5f;
   test::addSphere(s, {0, 0, 0}, 1.0f, test::addMaterial(s, glass));
-  const FloatImage img = renderImage(s);
+  const FloatImage img = renderScene(s);
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x) EXPECT_NEAR(img.at(x, y).x, 0.5f, 2e-3) << x << "," << y;
   // The sphere is really there: without Fresnel, half transmission over black loses energy.
   s.materials[0].transmit = 0.5f;
   s.materials[0].fresnel = false;
   s.materials[0].color.constant = Color(0.0f);
-  EXPECT_LT(renderImage(s).at(16, 16).x, 0.3f);
+  EXPECT_LT(renderScene(s).at(16, 16).x, 0.3f);
 }
 
 }  // namespace

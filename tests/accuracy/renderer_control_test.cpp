@@ -15,12 +15,7 @@ SceneDesc busyScene(int spp) {
   s.render.spp = spp;
   s.render.lightSamples = 4;
   test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, test::diffuse(0.5f)));
-  AreaLightDesc a;
-  a.corner = {-1, 2, -1};
-  a.edgeU = {2, 0, 0};
-  a.edgeV = {0, 0, 2};
-  a.radiance = Color(2.0f);
-  s.lights.push_back(a);
+  s.lights.push_back(test::areaLight({-1, 2, -1}, {2, 0, 0}, {0, 0, 2}, Color(2.0f)));
   return s;
 }
 

@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "core/render/renderer.h"
 #include "support/scene_builders.h"
 
 namespace specula {
@@ -32,13 +31,8 @@ TEST(ShadowAcneTest, SphereAndPlaneMatchClosedFormAtEveryScale) {
     const Vec3 centre = c.offset + Vec3(0, 1, 0) * s;
     test::addSphere(d, centre, s, mat);
     d.lights.push_back(DirectionalLightDesc{l, Color(float(M_PI))});
-    const PreparedScene scene(d);
-    RenderOptions opt;
-    opt.threads = 2;
-    Renderer r(scene, opt);
-    r.run();
-    const FloatImage img = r.film().image();
-    const Camera& cam = scene.camera();
+    const FloatImage img = test::renderScene(d);
+    const Camera cam(d.camera, 64, 48);
     int compared = 0, bad = 0;
     for (int y = 0; y < 48; ++y)
       for (int x = 0; x < 64; ++x) {

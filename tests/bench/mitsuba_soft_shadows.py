@@ -303,7 +303,7 @@ def main():
                 note = " (a bound: first point already below)" if bs[2] < 0 or bm[2] < 0 else ""
                 print(f"| {target:8.0%} | {kind:11} | {bs[1] + ' ' + fmt(bs[2]):38} | {bm[1] + ' ' + fmt(bm[2]):30} | "
                       f"{bs[0] / bm[0]:7.3f} |{note}")
-        print("ratio = Specula time / Mitsuba time (the issue's target: at most 0.1)")
+        print("ratio = Specula time / Mitsuba time (the goal: at most 0.1)")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Performance section's figures (issue 8): the bare-Embree baseline comparison, the scaling
+# The figures behind docs/performance.md: the bare-Embree baseline comparison, the scaling
 # tables and the server overhead, with the machine and its load. Writes docs/bench/perf_report.md
 # and docs/bench/scaling_*.csv. About 10 minutes on the 2-core machine.
 #   tests/bench/run_perf_report.sh [BUILD_DIR]     (default: build)

@@ -1,4 +1,4 @@
-// Benchmark (issue 8): how render cost grows with the work. Prints tables of time against pixel
+// Benchmark (docs/performance.md, "Scaling"): how render cost grows with the work. Prints tables of time against pixel
 // count, samples per pixel, number of primitives (analytic spheres and generated triangles) and
 // mirror depth, with scene build time and memory per primitive (Embree's, from its memory
 // monitor, and our geometry arrays), and the 1 -> 2 thread speed-up.
@@ -59,8 +59,8 @@ double groupBytes(const ShapeGroup<Shape>& g) {
   return double(g.shapes.size() * sizeof(Shape) + g.ids.size() * sizeof(int));
 }
 double geometryBytes(const GeometrySet& g) {
-  double b = groupBytes(g.spheres) + groupBytes(g.ellipsoids) + groupBytes(g.planes) + groupBytes(g.rectangles) +
-             groupBytes(g.areaLights);
+  double b = groupBytes(g.areaLights);
+  g.forEachGroup([&b](const auto& group) { b += groupBytes(group); });
   for (const TriangleMesh& m : g.meshes)
     b += double(m.positions.capacity() * sizeof(Vec3) + m.indices.size() * sizeof(m.indices[0]) +
                 m.normals.size() * sizeof(Vec3) + m.uvs.size() * sizeof(Vec2));

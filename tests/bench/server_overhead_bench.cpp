@@ -1,4 +1,4 @@
-// Benchmark (issue 8, item 5): what the HTTP server adds to a render. Starts a real
+// Benchmark (docs/performance.md, "Server overhead"): what the HTTP server adds to a render. Starts a real
 // `specula serve` on loopback (tests/server/server_process.h) and measures
 //  1. a 1024x768 POST /v1/render: client wall time against the render time the server reports
 //     (X-Specula-Render-Seconds); the difference is parsing, scene build, PNG encoding, storing

@@ -22,8 +22,6 @@
 // Run: ./build-bench/tests/bench/speed_vs_error [--scenes a,b] [--csv FILE] [--ref-dir DIR]
 //        [--reps N] [--threads N] [--max-spp N] [--ref-spp N] [--adaptive-cap N] [--targets LIST]
 //        [--no-adaptive] [--no-adaptive-area] [--rebuild-reference]
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -42,6 +40,7 @@
 #include <vector>
 
 #include "api/scene_loader.h"
+#include "core/image/image_io.h"
 #include "core/render/renderer.h"
 #include "core/scene/prepared_scene.h"
 
@@ -159,26 +158,27 @@ double meanOf(const std::vector<double>& v) {
   return s / double(v.size());
 }
 
+// Reference images: full-float EXR (through the image I/O module), written whole or not at all.
 void writeExrFloat(const fs::path& path, const FloatImage& img) {
-  auto out = OIIO::ImageOutput::create(path.string());
-  if (!out) throw std::runtime_error("cannot create " + path.string());
-  OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::FLOAT);
-  spec.attribute("compression", "zip");
-  if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::FLOAT, img.rgb.data()) || !out->close())
-    throw std::runtime_error("cannot write " + path.string() + ": " + out->geterror());
+  const std::vector<unsigned char> bytes = specula::encodeExr(img, specula::ExrPixels::Float);
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
 }
 
 std::optional<FloatImage> readExrFloat(const fs::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) return std::nullopt;
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.nchannels < 3) return std::nullopt;
-  std::vector<float> all(size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data())) return std::nullopt;
-  FloatImage img(spec.width, spec.height);
-  for (size_t i = 0; i < size_t(spec.width) * spec.height; ++i)
-    for (int c = 0; c < 3; ++c) img.rgb[3 * i + c] = all[i * spec.nchannels + c];
-  return img;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return std::nullopt;
+  try {
+    return specula::decodeImageFile(path.string());
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "speed_vs_error: ignoring the reference %s: %s\n", path.string().c_str(), e.what());
+    return std::nullopt;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -214,18 +214,9 @@ SceneDesc roomWithCeilingLight(bool ceiling, bool floorLight) {
   test::addPlane(d, {0, 0, 0}, {0, 1, 0}, test::addMaterial(d, test::diffuse(0.5f)));
   test::addSphere(d, {0.6f, 0.4f, 0}, 0.4f, test::addMaterial(d, test::diffuse(0.7f)));
   if (ceiling) test::addRectangle(d, {-3, 2, -3}, {0, 0, 6}, {6, 0, 0}, test::addMaterial(d, test::diffuse(0.5f)));
-  AreaLightDesc a;
-  if (floorLight) {  // lying on the floor, facing up
-    a.corner = {-0.9f, 0, -0.4f};
-    a.edgeU = {0.5f, 0, 0};
-    a.edgeV = {0, 0, -0.5f};
-  } else {  // flush with the ceiling, facing down: edge_u x edge_v = -y
-    a.corner = {-0.5f, 2, -0.5f};
-    a.edgeU = {1, 0, 0};
-    a.edgeV = {0, 0, 1};
-  }
-  a.radiance = Color(5.0f);
-  d.lights.push_back(a);
+  // Lying on the floor, facing up; or flush with the ceiling, facing down: edge_u x edge_v = -y.
+  d.lights.push_back(floorLight ? test::areaLight({-0.9f, 0, -0.4f}, {0.5f, 0, 0}, {0, 0, -0.5f}, Color(5.0f))
+                                : test::areaLight({-0.5f, 2, -0.5f}, {1, 0, 0}, {0, 0, 1}, Color(5.0f)));
   return d;
 }
 
@@ -287,13 +278,9 @@ TEST(DegenerateCasesTest, ZeroAreaLightEmitsNothingAndIsNeverHit) {
   d.lights.push_back(PointLightDesc{{1, 2, 1}, Color(4.0f)});
   const FloatImage without = test::renderScene(d);
   for (Vec3 ev : {Vec3(2, 0, 0), Vec3(0, 0, 0), Vec3(1e-30f, 0, 0)}) {
-    AreaLightDesc a;
-    a.corner = {-0.5f, 1, 0};
-    a.edgeU = {1, 0, 0};
-    a.edgeV = ev;  // parallel to edge_u, zero, or a subnormal sliver
-    a.radiance = Color(1e30f);
     SceneDesc withLight = d;
-    withLight.lights.push_back(a);
+    // edge_v parallel to edge_u, zero, or a subnormal sliver.
+    withLight.lights.push_back(test::areaLight({-0.5f, 1, 0}, {1, 0, 0}, ev, Color(1e30f)));
     const FloatImage img = test::renderScene(withLight);
     ASSERT_EQ(test::countNonFinite(img), 0);
     for (int y = 0; y < 24; ++y)

@@ -57,7 +57,7 @@ TEST(GrazingPlaneTest, GrazingHitsOutToTenMillionMatchTheReference) {
       const double phi = 2 * M_PI * uni(rng);
       const LV o = P + N * 1.0L + U * LD(50 * uni(rng)) + V * LD(50 * uni(rng));
       const LV dir = U * LD(std::cos(phi)) + V * LD(std::sin(phi)) - N * LD(s);
-      const Ray ray{Vec3(float(o.x), float(o.y), float(o.z)), Vec3(float(dir.x), float(dir.y), float(dir.z))};
+      const Ray ray{test::toF(o), test::toF(dir)};
       const LD tRef = test::dotL(N, P - LV(ray.o)) / test::dotL(N, LV(ray.d));
       float t;
       const bool hit = plane.intersect(ray, 0, kInf, t);
@@ -74,7 +74,7 @@ TEST(GrazingPlaneTest, GrazingHitsOutToTenMillionMatchTheReference) {
       for (double elev : {0.5, 5.0, 45.0}) {
         const double e = elev * M_PI / 180;
         const LV l = N * LD(std::sin(e)) + U * LD(std::cos(e) * std::cos(phi + 1)) + V * LD(std::cos(e) * std::sin(phi + 1));
-        const Vec3 w(float(l.x), float(l.y), float(l.z));
+        const Vec3 w = test::toF(l);
         if (dot(w, h.ng) <= 0) continue;
         float ts;
         if (plane.intersect({offsetRayOrigin(h.p, h.pError, h.ng, w), w}, 0, kInf, ts)) ++acne;

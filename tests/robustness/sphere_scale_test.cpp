@@ -4,12 +4,12 @@
 // Correct answers:
 //  * silhouette: a pinhole at distance D sees the sphere inside the cone of half-angle
 //    asin(R / D), whose trace on the image plane is the circle of radius
-//    r = f R / sqrt(D^2 - R^2) pixels (f the focal length in pixels, shared/NUMERICS.md). A pixel
+//    r = f R / sqrt(D^2 - R^2) pixels (f the focal length in pixels; docs/numerics.md, "Closed forms the tests use"). A pixel
 //    centre at distance rho from the principal point shows the sphere iff rho < r. Asserted: every
 //    pixel whose classification (sphere or background) disagrees with that lies within 1e-3 px of
 //    the circle, and the views put a ring of pixel centres 3e-3 px inside / outside it. Below
 //    1e-3 px it is the float ray direction (relative error ~1e-7, i.e. ~1e-5 px here) that decides.
-//    (The bound is "within a pixel"; the measured worst case is printed.)
+//    (The requirement asked only for "within a pixel"; the measured worst case is printed.)
 //  * shading: L = rho_d / pi * E * max(0, n.l) with n from a long-double solve of the same float
 //    ray. Asserted per pixel within 2e-6 absolute (L <= 0.8: a few float roundings of the normal and
 //    of the product; measured <= 7e-7 at every scale and distance, since the hit is re-solved in
@@ -32,7 +32,7 @@ using test::LV;
 constexpr int kSize = 48;
 // Each view is set up so that the silhouette passes 2e-4 of its radius (3e-3 px) inside or outside
 // the pixel centres at (+-11.5, +-11.5) from the principal point: those pixels must still be
-// classified right, which bounds the silhouette error well below the "within a pixel".
+// classified right, which bounds the silhouette error well below the required "within a pixel".
 const double kCornerRho = std::hypot(11.5, 11.5);
 constexpr float kRho = 0.8f;
 

@@ -23,7 +23,6 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <random>
 
 #include "core/embree/embree_scene.h"
 #include "core/geometry/ellipsoid.h"
@@ -37,23 +36,10 @@ namespace {
 
 using test::LD;
 using test::LV;
+using test::Rng;
+using test::toF;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kGapUlps = 4;
-
-struct Rng {
-  std::mt19937_64 g;
-  explicit Rng(uint64_t seed) : g(seed) {}
-  double uni(double a = 0, double b = 1) { return std::uniform_real_distribution<double>(a, b)(g); }
-  LV dir() {
-    for (;;) {
-      const LV v(uni(-1, 1), uni(-1, 1), uni(-1, 1));
-      const LD l = test::lengthL(v);
-      if (l > 0.1 && l <= 1) return v * (1 / l);
-    }
-  }
-};
-
-Vec3 toF(LV v) { return Vec3(float(v.x), float(v.y), float(v.z)); }
 
 // A shape under test: the engine's float solve and reconstruction, and the long-double reference.
 struct Subject {

@@ -87,22 +87,34 @@ bool isFinished(const json& s) {
   return st == "succeeded" || st == "failed" || st == "canceled";
 }
 
-std::string rawExchange(int port, const std::string& request, std::chrono::seconds limit) {
+int connectLoopback(int port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(uint16_t(port));
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd >= 0 && ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) return fd;
+  if (fd >= 0) ::close(fd);
+  return -1;
+}
+
+std::string readUntilClosed(int fd, std::chrono::seconds limit) {
+  timeval tv{limit.count(), 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   std::string reply;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
-      ::send(fd, request.data(), request.size(), MSG_NOSIGNAL) == ssize_t(request.size())) {
-    timeval tv{limit.count(), 0};
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    char buf[4096];
-    ssize_t n;
-    while ((n = ::recv(fd, buf, sizeof buf, 0)) > 0) reply.append(buf, size_t(n));
-  }
-  ::close(fd);
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::recv(fd, buf, sizeof buf, 0)) > 0) reply.append(buf, size_t(n));
+  return reply;
+}
+
+std::string rawExchange(int port, const std::string& request, std::chrono::seconds limit) {
+  const int fd = connectLoopback(port);
+  std::string reply;
+  if (fd >= 0 &&
+      ::send(fd, request.data(), request.size(), MSG_NOSIGNAL) == ssize_t(request.size()))
+    reply = readUntilClosed(fd, limit);
+  if (fd >= 0) ::close(fd);
   return reply;
 }
 

@@ -31,6 +31,11 @@ nlohmann::json waitForState(httplib::Client& c, const std::string& id, const std
                             std::chrono::seconds limit = std::chrono::seconds(60));
 bool isFinished(const nlohmann::json& status);
 
+// A TCP connection to 127.0.0.1:port; -1 if it cannot be made. For raw-socket tests.
+int connectLoopback(int port);
+// All the peer writes on `fd` until it closes, or until `limit` passes without a byte.
+std::string readUntilClosed(int fd, std::chrono::seconds limit);
+
 // Sends `request` as is over a fresh connection and returns all the server wrote until it closed
 // (or `limit` passed): for requests httplib's client would not send.
 std::string rawExchange(int port, const std::string& request, std::chrono::seconds limit = std::chrono::seconds(10));

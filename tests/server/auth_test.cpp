@@ -2,6 +2,15 @@
 // OpenAPI document needs it, and the probes and metrics stay open.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
 #include "server/api_helpers.h"
 #include "server/server_process.h"
 
@@ -38,6 +47,37 @@ TEST(ServerAuth, WithATokenEveryJobRouteNeedsIt) {
 
   for (const char* open : {"/healthz", "/readyz", "/metrics", "/v1/openapi.yaml", "/v1/scene.schema.json"})
     EXPECT_EQ(c->Get(open)->status, 200) << open;
+}
+
+// Sends the head, then after a pause the body (as a client does that writes them separately), and
+// returns all the server wrote until it closed or 5 s passed.
+std::string exchangeHeadThenBody(int port, const std::string& head, const std::string& body) {
+  const int fd = connectLoopback(port);
+  std::string reply;
+  if (fd >= 0 &&
+      ::send(fd, head.data(), head.size(), MSG_NOSIGNAL) == ssize_t(head.size())) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (::send(fd, body.data(), body.size(), MSG_NOSIGNAL) == ssize_t(body.size()))
+      reply = readUntilClosed(fd, std::chrono::seconds(5));
+  }
+  if (fd >= 0) ::close(fd);
+  return reply;
+}
+
+// A refused request's body is never read, so the connection must end with the answer: kept open, the
+// body would be taken for the next request (a keep-alive client such as Python's requests got a 400
+// for its next call, and a body shaped as a request was answered, unauthenticated).
+TEST(ServerAuth, ARefusedBodyIsNotReadAsTheNextRequest) {
+  ServerProcess server({{}, {{"SPECULA_API_TOKEN", "s3cret-token"}}});
+  const std::string smuggled = "GET /v1/jobs HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer wrong\r\n\r\n";
+  const std::string reply = exchangeHeadThenBody(
+      server.port(),
+      "POST /v1/validate HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
+          std::to_string(smuggled.size()) + "\r\n\r\n",
+      smuggled);
+  EXPECT_EQ(reply.rfind("HTTP/1.1 401", 0), 0u) << reply;
+  EXPECT_NE(reply.find("Connection: close"), std::string::npos) << reply;
+  EXPECT_EQ(reply.find("HTTP/1.1 ", 1), std::string::npos) << "a second response:\n" << reply;
 }
 
 TEST(ServerAuth, TheFlagOverridesTheEnvironment) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <cstdio>
 #include <thread>
 
 #include "server/api_helpers.h"
@@ -114,25 +115,29 @@ TEST(ServerErrors, BodyOverTheLimitIs413) {
   EXPECT_EQ(p["limit"], 1000);
 }
 
+// Sent raw: httplib's client stops writing (and drops the answer) once it sees the server close
+// its side after an early 413, which would make this a race between its chunks and the answer.
 TEST(ServerErrors, ChunkedBodyOverTheLimitIs413Too) {
   ServerProcess server({{"--max-body-bytes", "1000"}});
-  auto c = server.client();
   const std::string big = std::string(3000, ' ') + backgroundScene(8, 8);
-  const auto res = c->Post(
-      "/v1/jobs",
-      [&](size_t offset, httplib::DataSink& sink) {  // no length given: chunked transfer encoding
-        if (offset < big.size()) sink.write(big.data() + offset, std::min<size_t>(500, big.size() - offset));
-        else sink.done();
-        return true;
-      },
-      "application/json");
-  expectProblem(res, 413, "payload-too-large");
-  EXPECT_EQ(c->Get("/healthz")->status, 200);  // the connection still works
+  std::string request = "POST /v1/jobs HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
+                        "Transfer-Encoding: chunked\r\n\r\n";  // no length given
+  for (size_t at = 0; at < big.size(); at += 500) {
+    const std::string chunk = big.substr(at, 500);
+    char size[16];
+    std::snprintf(size, sizeof size, "%zx\r\n", chunk.size());
+    request += size + chunk + "\r\n";
+  }
+  request += "0\r\n\r\n";
+  const std::string reply = rawExchange(server.port(), request);
+  EXPECT_EQ(reply.rfind("HTTP/1.1 413", 0), 0u) << reply;
+  EXPECT_NE(reply.find(std::string(kProblems) + "payload-too-large"), std::string::npos) << reply;
+  EXPECT_EQ(server.client()->Get("/healthz")->status, 200);  // the server goes on
 }
 
 TEST(ServerErrors, PostWithoutContentLengthHasNoBodyAndIsAnsweredAtOnce) {
   ServerProcess server;
-  // What `curl -X POST URL` sends: no Content-Length, no body. httplib 0.11 on its own would wait
+  // What `curl -X POST URL` sends: no Content-Length, no body. httplib on its own would wait
   // for the connection to close and answer 400.
   const auto start = std::chrono::steady_clock::now();
   const std::string reply =

@@ -17,9 +17,19 @@ namespace {
 using nlohmann::json;
 
 TEST(ServerOperations, BadSettingsAreAStartupErrorWithExitCode2) {
-  const CommandResult flag = runSpecula({"serve", "--workers", "0"});
+  const CommandResult flag = runSpecula({"serve", "--workers", "-1"});
   EXPECT_EQ(flag.code, 2);
-  EXPECT_NE(flag.output.find("--workers must be an integer in [1, 256], got \"0\""), std::string::npos) << flag.output;
+  EXPECT_NE(flag.output.find("--workers must be an integer in [0, 256], got \"-1\""), std::string::npos) << flag.output;
+  // No workers at all is for a cluster replica that serves the API only.
+  const CommandResult none = runSpecula({"serve", "--workers", "0"});
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.output.find("--workers 0 is for a cluster replica"), std::string::npos) << none.output;
+  const CommandResult both = runSpecula({"serve", "--cluster", "postgresql://x@127.0.0.1:1/x", "--data-dir", "/tmp"});
+  EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.output.find("--data-dir and --cluster exclude each other"), std::string::npos) << both.output;
+  const CommandResult notUrl = runSpecula({"serve", "--cluster", "host=db"});
+  EXPECT_EQ(notUrl.code, 2);
+  EXPECT_NE(notUrl.output.find("--cluster must be a postgresql:// URL"), std::string::npos) << notUrl.output;
   const CommandResult env = runSpecula({"serve"}, {{"SPECULA_PORT", "http"}});
   EXPECT_EQ(env.code, 2);
   EXPECT_NE(env.output.find("SPECULA_PORT must be an integer"), std::string::npos) << env.output;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <fstream>
@@ -90,8 +91,11 @@ ServerProcess::ServerProcess(ServerOptions options) {
   dataDir_ = options.dataDir.empty() ? scratch_.path() / "data" : options.dataDir;
   logFile_ = scratch_.path() / "server.log";
   // One render thread per job by default: the tests share two cores with each other.
-  std::vector<std::string> args{"serve", "--host", "127.0.0.1", "--port", "0", "--data-dir", dataDir_.string(),
-                                "--threads", "1"};
+  std::vector<std::string> args{"serve", "--host", "127.0.0.1", "--port", "0", "--threads", "1"};
+  // A cluster replica keeps its jobs in the database and takes no --data-dir.
+  const bool replica = std::find(options.args.begin(), options.args.end(), "--cluster") != options.args.end();
+  if (replica) dataDir_.clear();
+  else args.insert(args.end(), {"--data-dir", dataDir_.string()});
   args.insert(args.end(), options.args.begin(), options.args.end());
   pid_ = spawn(args, options.env, logFile_);
 

@@ -1,7 +1,7 @@
 #pragma once
 // A real `specula serve` as a child process on a loopback port, for end-to-end tests. It listens
 // on --port 0 (the server picks a free port and prints it, so parallel tests never collide), gets
-// a fresh temporary --data-dir unless given one, runs in an empty folder of its own, and has
+// a fresh temporary --data-dir unless given one (none for a cluster replica: args with --cluster), runs in an empty folder of its own, and has
 // SPECULA_* cleared from its environment apart from what the test sets. stop() sends SIGTERM and returns the exit code.
 #include <sys/types.h>
 

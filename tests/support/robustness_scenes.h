@@ -1,7 +1,7 @@
 #pragma once
-// Helpers for tests/robustness: rendering a SceneDesc, shape and material builders beyond
-// scene_builders.h, closed meshes, and a long-double vector type for reference solves that do not
-// share any arithmetic with the float engine.
+// Helpers for tests/robustness: image and float checks, shape and material builders beyond
+// scene_builders.h, closed meshes, and long-double reference solves (on long_double.h's vector
+// type) that do not share any arithmetic with the float engine.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,22 +11,14 @@
 #include <vector>
 
 #include "core/render/renderer.h"
+#include "support/long_double.h"
 #include "support/scene_builders.h"
 
 namespace specula::test {
 
 // ---------------------------------------------------------------------------------------------
-// Rendering
+// Images and floats
 // ---------------------------------------------------------------------------------------------
-
-inline FloatImage renderScene(const SceneDesc& desc, int threads = 2) {
-  const PreparedScene scene(desc);
-  RenderOptions opt;
-  opt.threads = threads;
-  Renderer r(scene, opt);
-  r.run();
-  return r.film().image();
-}
 
 // Number of pixels with a NaN or infinite channel.
 inline int countNonFinite(const FloatImage& img) {
@@ -149,24 +141,6 @@ inline TriangleMesh icosphereMesh(Vec3 center, float radius, int subdivisions) {
 // Long-double reference arithmetic
 // ---------------------------------------------------------------------------------------------
 
-using LD = long double;
-
-struct LV {
-  LD x = 0, y = 0, z = 0;
-  LV() = default;
-  LV(LD a, LD b, LD c) : x(a), y(b), z(c) {}
-  explicit LV(Vec3 v) : x(v.x), y(v.y), z(v.z) {}
-  LV operator+(LV o) const { return {x + o.x, y + o.y, z + o.z}; }
-  LV operator-(LV o) const { return {x - o.x, y - o.y, z - o.z}; }
-  LV operator-() const { return {-x, -y, -z}; }
-  LV operator*(LD s) const { return {x * s, y * s, z * s}; }
-  LD operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-};
-inline LD dotL(LV a, LV b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline LV crossL(LV a, LV b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-inline LD lengthL(LV a) { return std::sqrt(dotL(a, a)); }
-inline LV normalizeL(LV a) { return a * (1 / lengthL(a)); }
-
 // Roots of |o + t d - c| = r in long double (t0 <= t1); false if the line misses.
 inline bool sphereRootsL(LV o, LV d, LV c, LD r, LD& t0, LD& t1) {
   const LV f = o - c;
@@ -206,7 +180,7 @@ struct EllipsoidL {
   }
 };
 
-// Exact dielectric Fresnel reflectance in long double (shared/NUMERICS.md), for incidence cosine
+// Exact dielectric Fresnel reflectance in long double (docs/numerics.md, "Refraction and Fresnel"), for incidence cosine
 // cosI >= 0 and eta = eta_t / eta_i; 1 on total internal reflection.
 inline LD fresnelL(LD cosI, LD eta) {
   const LD sin2T = (1 - cosI * cosI) / (eta * eta);

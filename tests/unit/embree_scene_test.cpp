@@ -17,7 +17,7 @@ TEST(EmbreeSceneTest, DeviceErrorsRaise) {
 
 TEST(EmbreeSceneTest, InfinitePlaneIsHitFarAway) {
   GeometrySet g;
-  g.planes.add(Plane({0, -1, 0}, {0, 1, 0}, {0, 0, 0}, {1, 1}), 0);
+  g.group<Plane>().add(Plane({0, -1, 0}, {0, 1, 0}, {0, 0, 0}, {1, 1}), 0);
   const EmbreeScene scene(std::move(g));
   HitRecord hit;
   // Grazing ray that meets the plane 1e6 units away.
@@ -32,7 +32,7 @@ TEST(EmbreeSceneTest, InfinitePlaneIsHitFarAway) {
 TEST(EmbreeSceneTest, AreaLightsAreSeenButNeverBlockShadowRays) {
   GeometrySet g;
   g.areaLights.add(Rectangle({-1, 2, -1}, {2, 0, 0}, {0, 0, 2}), 3);
-  g.spheres.add(Sphere({0, -3, 0}, 1), 0);
+  g.group<Sphere>().add(Sphere({0, -3, 0}, 1), 0);
   const EmbreeScene scene(std::move(g));
   HitRecord hit;
   const Ray up{{0, 0, 0}, {0, 1, 0}};

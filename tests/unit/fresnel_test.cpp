@@ -1,4 +1,4 @@
-// Fresnel and refraction against the check values of shared/NUMERICS.md.
+// Fresnel and refraction against the check values of docs/numerics.md, "Refraction and Fresnel".
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -5,68 +5,40 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
 
 #include "core/geometry/plane.h"
 #include "core/geometry/ray.h"
 #include "core/geometry/rectangle.h"
+#include "support/long_double.h"
 
 using namespace specula;
 
 namespace {
 
-using LD = long double;
+using test::LD;
+using test::LV;
+using test::Rng;
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-struct V {
-  LD x = 0, y = 0, z = 0;
-  V() = default;
-  V(LD a, LD b, LD c) : x(a), y(b), z(c) {}
-  explicit V(Vec3 v) : x(v.x), y(v.y), z(v.z) {}
-  V operator+(V o) const { return {x + o.x, y + o.y, z + o.z}; }
-  V operator-(V o) const { return {x - o.x, y - o.y, z - o.z}; }
-  V operator*(LD s) const { return {x * s, y * s, z * s}; }
-  LD operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-};
-LD dotL(V a, V b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V crossL(V a, V b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-LD lenL(V a) { return std::sqrt(dotL(a, a)); }
-V normL(V a) { return a * (1 / lenL(a)); }
-V absL(V a) { return {std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}; }
-Vec3 toF(V a) { return Vec3(float(a.x), float(a.y), float(a.z)); }
-LD diffL(Vec3 a, V b) { return lenL(V(a) - b); }
-
-struct Rng {
-  std::mt19937 gen;
-  explicit Rng(unsigned seed) : gen(seed) {}
-  LD uni(LD lo, LD hi) { return std::uniform_real_distribution<double>(double(lo), double(hi))(gen); }
-  LD logUni(LD lo, LD hi) { return std::exp(uni(std::log(lo), std::log(hi))); }
-  V dir() {
-    std::normal_distribution<double> n;
-    return normL(V(n(gen), n(gen), n(gen)));
-  }
-  int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(gen); }
-};
 
 // ---------------- Plane ----------------
 
 struct PlaneCase {
   Vec3 point, normal, uAxis;
   Vec2 scale;
-  V n, u, v;  // reference frame (long double), from the spec
+  LV n, u, v;  // reference frame (long double), from the spec
 };
 
 // Reference frame per the scene format: n = normal / |normal|; u = u_axis minus its normal part
 // (or, when u_axis is zero, the world axis least aligned with n, Gram-Schmidt), v = n x u.
 PlaneCase makePlane(Vec3 point, Vec3 normal, Vec3 uAxis, Vec2 scale) {
   PlaneCase pc{point, normal, uAxis, scale, {}, {}, {}};
-  pc.n = normL(V(normal));
-  V ua = V(uAxis);
+  pc.n = normalizeL(LV(normal));
+  LV ua = LV(uAxis);
   if (uAxis == Vec3(0.0f)) {
-    const V an = absL(pc.n);
-    ua = an.x <= an.y && an.x <= an.z ? V(1, 0, 0) : (an.y <= an.z ? V(0, 1, 0) : V(0, 0, 1));
+    const LV an = absL(pc.n);
+    ua = an.x <= an.y && an.x <= an.z ? LV(1, 0, 0) : (an.y <= an.z ? LV(0, 1, 0) : LV(0, 0, 1));
   }
-  pc.u = normL(ua - pc.n * dotL(ua, pc.n));
+  pc.u = normalizeL(ua - pc.n * dotL(ua, pc.n));
   pc.v = crossL(pc.n, pc.u);
   return pc;
 }
@@ -84,8 +56,8 @@ PlaneCase randomPlane(Rng& rng) {
 }
 
 // t where o + t d meets the plane through `point` with normal `normal`, exactly (as long double).
-LD planeT(const PlaneCase& pc, V o, V d) {
-  return dotL(V(pc.normal), V(pc.point) - o) / dotL(V(pc.normal), d);
+LD planeT(const PlaneCase& pc, LV o, LV d) {
+  return dotL(LV(pc.normal), LV(pc.point) - o) / dotL(LV(pc.normal), d);
 }
 
 TEST(PlaneTest, RandomRaysMatchLongDoubleReference) {
@@ -95,12 +67,12 @@ TEST(PlaneTest, RandomRaysMatchLongDoubleReference) {
   for (int i = 0; i < 20000; ++i) {
     const PlaneCase pc = randomPlane(rng);
     const Plane plane(pc.point, pc.normal, pc.uAxis, pc.scale);
-    const V o = V(pc.point) + rng.dir() * rng.logUni(1e-2, 1e3);
+    const LV o = LV(pc.point) + rng.dir() * rng.logUni(1e-2, 1e3);
     const Vec3 of = toF(o), df = toF(rng.dir() * rng.logUni(1e-2, 1e2));
     const Ray ray{of, df};
     float t = -1;
     const bool hit = plane.intersect(ray, 0, kInf, t);
-    const LD tRef = planeT(pc, V(of), V(df));
+    const LD tRef = planeT(pc, LV(of), LV(df));
     const bool hitRef = tRef > 0 && std::isfinite(double(tRef));
     ASSERT_EQ(hit, hitRef) << "case " << i << " tRef " << double(tRef);
     if (!hit) {
@@ -113,8 +85,8 @@ TEST(PlaneTest, RandomRaysMatchLongDoubleReference) {
     EXPECT_LT(relT, 1e-6L) << "case " << i;
     const SurfaceHit h = plane.surface(ray, t);
     // On the plane to within the error box.
-    const LD dist = std::fabs(dotL(pc.n, V(h.p) - V(pc.point)));
-    const LD bound = dotL(absL(V(h.ng)), V(h.pError));
+    const LD dist = std::fabs(dotL(pc.n, LV(h.p) - LV(pc.point)));
+    const LD bound = dotL(absL(LV(h.ng)), LV(h.pError));
     maxDistOverBound = std::max(maxDistOverBound, dist / bound);
     EXPECT_LE(dist, bound) << "case " << i;
     maxN = std::max(maxN, diffL(h.ng, pc.n));
@@ -122,19 +94,19 @@ TEST(PlaneTest, RandomRaysMatchLongDoubleReference) {
     EXPECT_EQ(h.ns, h.ng);
     EXPECT_TRUE(h.hasUV);
     // uv: world units along u and v times uv_scale, at the exact hit.
-    const V pRef = V(of) + V(df) * tRef;
-    const LD uRef = dotL(pRef - V(pc.point), pc.u) * pc.scale.x;
-    const LD vRef = dotL(pRef - V(pc.point), pc.v) * pc.scale.y;
-    const LD uvScale = (1 + lenL(pRef - V(pc.point))) * std::max(pc.scale.x, pc.scale.y);
+    const LV pRef = LV(of) + LV(df) * tRef;
+    const LD uRef = dotL(pRef - LV(pc.point), pc.u) * pc.scale.x;
+    const LD vRef = dotL(pRef - LV(pc.point), pc.v) * pc.scale.y;
+    const LD uvScale = (1 + lengthL(pRef - LV(pc.point))) * std::max(pc.scale.x, pc.scale.y);
     const LD errUV = std::max(std::fabs(h.uv.x - uRef), std::fabs(h.uv.y - vRef)) / uvScale;
     maxUV = std::max(maxUV, errUV);
     EXPECT_LT(errUV, 1e-6L) << "case " << i;
     // Tangents: finite differences of P(u, v) = point + u_axis u / su + v_axis v / sv.
-    auto P = [&](LD u, LD v) { return V(pc.point) + pc.u * (u / pc.scale.x) + pc.v * (v / pc.scale.y); };
+    auto P = [&](LD u, LD v) { return LV(pc.point) + pc.u * (u / pc.scale.x) + pc.v * (v / pc.scale.y); };
     const LD e = 1e-3L;
-    const V fdU = (P(uRef + e, vRef) - P(uRef - e, vRef)) * (1 / (2 * e));
-    const V fdV = (P(uRef, vRef + e) - P(uRef, vRef - e)) * (1 / (2 * e));
-    const LD errD = std::max(diffL(h.dpdu, fdU) / lenL(fdU), diffL(h.dpdv, fdV) / lenL(fdV));
+    const LV fdU = (P(uRef + e, vRef) - P(uRef - e, vRef)) * (1 / (2 * e));
+    const LV fdV = (P(uRef, vRef + e) - P(uRef, vRef - e)) * (1 / (2 * e));
+    const LD errD = std::max(diffL(h.dpdu, fdU) / lengthL(fdU), diffL(h.dpdv, fdV) / lengthL(fdV));
     maxD = std::max(maxD, errD);
     EXPECT_LT(errD, 1e-6L) << "case " << i;
   }
@@ -205,20 +177,20 @@ TEST(PlaneTest, GrazingRayFarAwayHasFiniteExactT) {
     const Plane plane(pc.point, pc.normal, pc.uAxis, pc.scale);
     const LD h = rng.uni(0.5, 2);
     const LD slope = rng.logUni(1e-7, 1e-5);
-    const Vec3 o = toF(V(pc.point) + pc.n * h + pc.u * rng.uni(-10, 10));
-    const V tang = normL(pc.u * rng.uni(-1, 1) + pc.v * rng.uni(-1, 1));
-    const Vec3 d = toF(normL(tang - pc.n * slope));
+    const Vec3 o = toF(LV(pc.point) + pc.n * h + pc.u * rng.uni(-10, 10));
+    const LV tang = normalizeL(pc.u * rng.uni(-1, 1) + pc.v * rng.uni(-1, 1));
+    const Vec3 d = toF(normalizeL(tang - pc.n * slope));
     float t = -1;
     ASSERT_TRUE(plane.intersect({o, d}, 0, kInf, t)) << "case " << i;
     ASSERT_TRUE(std::isfinite(t));
-    const LD tRef = planeT(pc, V(o), V(d));
+    const LD tRef = planeT(pc, LV(o), LV(d));
     ASSERT_GT(tRef, 1e4L);
     const LD rel = std::fabs(t - tRef) / tRef;
     maxRel = std::max(maxRel, rel);
     EXPECT_LT(rel, 1e-6L) << "case " << i;
     const SurfaceHit hit = plane.surface({o, d}, t);
     EXPECT_TRUE(isFinite(hit.p) && isFinite(hit.pError));
-    EXPECT_LE(std::fabs(dotL(pc.n, V(hit.p) - V(pc.point))), dotL(absL(V(hit.ng)), V(hit.pError)));
+    EXPECT_LE(std::fabs(dotL(pc.n, LV(hit.p) - LV(pc.point))), dotL(absL(LV(hit.ng)), LV(hit.pError)));
   }
   // The classic case: unit height, slope 1e-6 -> t = 1e6.
   const Plane p(Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(0.0f), Vec2(1, 1));
@@ -246,7 +218,7 @@ TEST(PlaneTest, BoundsAreFiniteAndContainThePlane) {
     }
     for (LD su : {-1e6L, 0.0L, 1e6L})
       for (LD sv : {-1e6L, 0.0L, 1e6L}) {
-        const V q = V(pc.point) + pc.u * su + pc.v * sv;
+        const LV q = LV(pc.point) + pc.u * su + pc.v * sv;
         for (int j = 0; j < 3; ++j) {
           EXPECT_LE(b.lo[j], q[j]) << "case " << i;
           EXPECT_GE(b.hi[j], q[j]) << "case " << i;
@@ -271,17 +243,17 @@ TEST(PlaneTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
   for (int i = 0; i < 5000; ++i) {
     const PlaneCase pc = randomPlane(rng);
     const Plane plane(pc.point, pc.normal, pc.uAxis, pc.scale);
-    const Vec3 of = toF(V(pc.point) + rng.dir() * rng.logUni(1e-2, 1e4));
-    const Vec3 df = toF(V(pc.point) + pc.u * rng.uni(-1e3, 1e3) + pc.v * rng.uni(-1e3, 1e3) - V(of));
+    const Vec3 of = toF(LV(pc.point) + rng.dir() * rng.logUni(1e-2, 1e4));
+    const Vec3 df = toF(LV(pc.point) + pc.u * rng.uni(-1e3, 1e3) + pc.v * rng.uni(-1e3, 1e3) - LV(of));
     float t;
     if (!plane.intersect({of, df}, 0, kInf, t)) continue;
     const SurfaceHit h = plane.surface({of, df}, t);
     for (int k = 0; k < 4; ++k) {
-      V w = rng.dir();
-      if (k >= 2) w = normL(w - pc.n * (dotL(w, pc.n) * (1 - 1e-3)));  // grazing
+      LV w = rng.dir();
+      if (k >= 2) w = normalizeL(w - pc.n * (dotL(w, pc.n) * (1 - 1e-3)));  // grazing
       const Vec3 wf = toF(w * rng.logUni(1e-2, 1e2));
       const Vec3 o2 = offsetRayOrigin(h.p, h.pError, h.ng, wf);
-      const LD side = dotL(pc.n, V(o2) - V(pc.point)) * dotL(pc.n, V(wf));
+      const LD side = dotL(pc.n, LV(o2) - LV(pc.point)) * dotL(pc.n, LV(wf));
       EXPECT_GT(side, 0) << "offset origin on the wrong side, case " << i;
       float t2 = -1;
       EXPECT_FALSE(plane.intersect({o2, wf}, 0, kInf, t2)) << "self-hit, case " << i << " t=" << t2;
@@ -301,12 +273,12 @@ RectCase randomRect(Rng& rng) {
   RectCase rc;
   rc.corner = toF(rng.dir() * rng.logUni(1e-2, 1e3));
   const LD size = rng.logUni(1e-2, 1e2);
-  const V a = rng.dir();
-  V b = rng.dir();
+  const LV a = rng.dir();
+  LV b = rng.dir();
   // Angle between the edges anywhere from 10 to 170 degrees: a general parallelogram.
   const LD angle = rng.uni(10, 170) * 3.14159265358979323846L / 180;
-  b = normL(b - a * dotL(a, b));
-  const V bv = a * std::cos(angle) + b * std::sin(angle);
+  b = normalizeL(b - a * dotL(a, b));
+  const LV bv = a * std::cos(angle) + b * std::sin(angle);
   rc.eu = toF(a * (size * rng.logUni(0.1, 10)));
   rc.ev = toF(bv * (size * rng.logUni(0.1, 10)));
   return rc;
@@ -316,11 +288,11 @@ RectCase randomRect(Rng& rng) {
 struct RectRef {
   LD t, s, v;
 };
-RectRef rectRef(const RectCase& rc, V o, V d) {
-  const V eu(rc.eu), ev(rc.ev), n = crossL(eu, ev);
+RectRef rectRef(const RectCase& rc, LV o, LV d) {
+  const LV eu(rc.eu), ev(rc.ev), n = crossL(eu, ev);
   RectRef r;
-  r.t = dotL(n, V(rc.corner) - o) / dotL(n, d);
-  const V q = o + d * r.t - V(rc.corner);
+  r.t = dotL(n, LV(rc.corner) - o) / dotL(n, d);
+  const LV q = o + d * r.t - LV(rc.corner);
   const LD g11 = dotL(eu, eu), g12 = dotL(eu, ev), g22 = dotL(ev, ev);
   const LD b1 = dotL(eu, q), b2 = dotL(ev, q), det = g11 * g22 - g12 * g12;
   r.s = (b1 * g22 - b2 * g12) / det;
@@ -335,16 +307,16 @@ TEST(RectangleTest, RandomRaysMatchLongDoubleReference) {
   for (int i = 0; i < 20000; ++i) {
     const RectCase rc = randomRect(rng);
     const Rectangle rect(rc.corner, rc.eu, rc.ev);
-    const V n = normL(crossL(V(rc.eu), V(rc.ev)));
+    const LV n = normalizeL(crossL(LV(rc.eu), LV(rc.ev)));
     // Aim at (s, t) in [-0.25, 1.25]^2 from either side.
-    const V target = V(rc.corner) + V(rc.eu) * rng.uni(-0.25, 1.25) + V(rc.ev) * rng.uni(-0.25, 1.25);
-    const LD size = lenL(V(rc.eu)) + lenL(V(rc.ev));
-    const V o = target + normL(n * rng.uni(-1, 1) + rng.dir() * 0.7) * (size * rng.logUni(0.05, 20));
-    const Vec3 of = toF(o), df = toF((target - V(of)) * rng.logUni(1e-2, 1e2));
+    const LV target = LV(rc.corner) + LV(rc.eu) * rng.uni(-0.25, 1.25) + LV(rc.ev) * rng.uni(-0.25, 1.25);
+    const LD size = lengthL(LV(rc.eu)) + lengthL(LV(rc.ev));
+    const LV o = target + normalizeL(n * rng.uni(-1, 1) + rng.dir() * 0.7) * (size * rng.logUni(0.05, 20));
+    const Vec3 of = toF(o), df = toF((target - LV(of)) * rng.logUni(1e-2, 1e2));
     const Ray ray{of, df};
     float t = -1;
     const bool hit = rect.intersect(ray, 0, kInf, t);
-    const RectRef ref = rectRef(rc, V(of), V(df));
+    const RectRef ref = rectRef(rc, LV(of), LV(df));
     const bool hitRef = ref.t > 0 && ref.s >= 0 && ref.s <= 1 && ref.v >= 0 && ref.v <= 1;
     if (hit != hitRef) {
       ++disagreements;
@@ -368,9 +340,9 @@ TEST(RectangleTest, RandomRaysMatchLongDoubleReference) {
     EXPECT_TRUE(h.hasUV);
     // surface() gets t rounded to float: the point slides ~eps t |d| along the ray, and (s, t)
     // move by that times the dual-basis lengths 1 / (|edge| sin(angle)).
-    const V nn = crossL(V(rc.eu), V(rc.ev));
-    const LD dual = std::max(lenL(crossL(V(rc.ev), nn)), lenL(crossL(nn, V(rc.eu)))) / dotL(nn, nn);
-    const LD tolUV = 1e-6L + 2 * (std::numeric_limits<float>::epsilon() / 2) * ref.t * lenL(V(df)) * dual;
+    const LV nn = crossL(LV(rc.eu), LV(rc.ev));
+    const LD dual = std::max(lengthL(crossL(LV(rc.ev), nn)), lengthL(crossL(nn, LV(rc.eu)))) / dotL(nn, nn);
+    const LD tolUV = 1e-6L + 2 * (std::numeric_limits<float>::epsilon() / 2) * ref.t * lengthL(LV(df)) * dual;
     const LD errUV = std::max(std::fabs(h.uv.x - ref.s), std::fabs(h.uv.y - ref.v));
     maxUV = std::max(maxUV, errUV / tolUV);
     EXPECT_LT(errUV, tolUV) << "case " << i;
@@ -378,11 +350,11 @@ TEST(RectangleTest, RandomRaysMatchLongDoubleReference) {
     EXPECT_EQ(h.dpdu, rc.eu);
     EXPECT_EQ(h.dpdv, rc.ev);
     // Point: on the parallelogram within pError; close to the exact hit.
-    const V pRef = V(of) + V(df) * ref.t;
-    maxP = std::max(maxP, diffL(h.p, pRef) / (size + lenL(V(rc.corner))));
-    EXPECT_LT(diffL(h.p, pRef) / (size + lenL(V(rc.corner))), 1e-6L) << "case " << i;
-    const LD dist = std::fabs(dotL(n, V(h.p) - V(rc.corner)));
-    const LD bound = dotL(absL(V(h.ng)), V(h.pError));
+    const LV pRef = LV(of) + LV(df) * ref.t;
+    maxP = std::max(maxP, diffL(h.p, pRef) / (size + lengthL(LV(rc.corner))));
+    EXPECT_LT(diffL(h.p, pRef) / (size + lengthL(LV(rc.corner))), 1e-6L) << "case " << i;
+    const LD dist = std::fabs(dotL(n, LV(h.p) - LV(rc.corner)));
+    const LD bound = dotL(absL(LV(h.ng)), LV(h.pError));
     maxDistOverBound = std::max(maxDistOverBound, dist / bound);
     EXPECT_LE(dist, bound) << "case " << i;
   }
@@ -435,15 +407,15 @@ TEST(RectangleTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
   LD maxRel = 0;
   for (int i = 0; i < 2000; ++i) {
     const RectCase rc = randomRect(rng);
-    const V a(rc.eu), b(rc.ev);
-    V c = normL(crossL(a, b)) * (lenL(a) * rng.logUni(0.1, 10));
+    const LV a(rc.eu), b(rc.ev);
+    LV c = normalizeL(crossL(a, b)) * (lengthL(a) * rng.logUni(0.1, 10));
     c = c + a * rng.uni(-0.3, 0.3);  // slanted third edge
     const Vec3 o0 = rc.corner, ea = rc.eu, eb = rc.ev, ec = toF(c);
-    const Vec3 o1 = toF(V(o0) + a + b + c);  // opposite corner
+    const Vec3 o1 = toF(LV(o0) + a + b + c);  // opposite corner
     // Only boxes that float resolves: every thickness at least ~1000 ulps of the coordinates.
     const LD vol = std::fabs(dotL(crossL(a, b), c));
-    const LD thin = std::min({vol / lenL(crossL(a, b)), vol / lenL(crossL(b, c)), vol / lenL(crossL(c, a))});
-    if (thin < 1e3L * std::numeric_limits<float>::epsilon() * (lenL(V(o0)) + lenL(a) + lenL(b) + lenL(c))) continue;
+    const LD thin = std::min({vol / lengthL(crossL(a, b)), vol / lengthL(crossL(b, c)), vol / lengthL(crossL(c, a))});
+    if (thin < 1e3L * std::numeric_limits<float>::epsilon() * (lengthL(LV(o0)) + lengthL(a) + lengthL(b) + lengthL(c))) continue;
     // Faces with outward normals (eu x ev points out).
     const Rectangle faces[6] = {Rectangle(o0, eb, ea), Rectangle(o0, ea, ec), Rectangle(o0, ec, eb),
                                 Rectangle(o1, -ea, -eb), Rectangle(o1, -ec, -ea), Rectangle(o1, -eb, -ec)};
@@ -454,9 +426,9 @@ TEST(RectangleTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
         if (faces[f].intersect({o, d}, 0, best, t)) best = t, face = f;
       return best;
     };
-    const V center = V(o0) + (a + b + c) * 0.5L;
-    const Vec3 of = toF(center + rng.dir() * (3 * (lenL(a) + lenL(b) + lenL(c))));
-    const Vec3 df = toF(center + (a * rng.uni(-0.4, 0.4) + b * rng.uni(-0.4, 0.4) + c * rng.uni(-0.4, 0.4)) - V(of));
+    const LV center = LV(o0) + (a + b + c) * 0.5L;
+    const Vec3 of = toF(center + rng.dir() * (3 * (lengthL(a) + lengthL(b) + lengthL(c))));
+    const Vec3 df = toF(center + (a * rng.uni(-0.4, 0.4) + b * rng.uni(-0.4, 0.4) + c * rng.uni(-0.4, 0.4)) - LV(of));
     int f0;
     const float t0 = trace(of, df, f0);
     ASSERT_GE(f0, 0);
@@ -465,15 +437,15 @@ TEST(RectangleTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
     // box through the neighbouring face: only hits clear of the edges are used.
     if (std::min({h.uv.x, 1 - h.uv.x, h.uv.y, 1 - h.uv.y}) < 1e-4f) continue;
     for (int k = 0; k < 4; ++k) {
-      V w = rng.dir();
-      if (dotL(w, V(h.ng)) > 0) w = w * -1;
+      LV w = rng.dir();
+      if (dotL(w, LV(h.ng)) > 0) w = w * -1;
       const Vec3 win = toF(w);
       const Vec3 oin = offsetRayOrigin(h.p, h.pError, h.ng, win);
       // Exact: nearest positive hit over the faces, by the long-double reference.
       LD tRef = std::numeric_limits<LD>::infinity(), edgeDist = 1;
       for (int f = 0; f < 6; ++f) {
         const RectCase fc{faces[f].corner(), faces[f].edgeU(), faces[f].edgeV()};
-        const RectRef r = rectRef(fc, V(oin), V(win));
+        const RectRef r = rectRef(fc, LV(oin), LV(win));
         if (r.t > 0 && r.s >= -1e-6 && r.s <= 1 + 1e-6 && r.v >= -1e-6 && r.v <= 1 + 1e-6 && r.t < tRef) {
           tRef = r.t;
           edgeDist = std::min({std::fabs(r.s), std::fabs(r.s - 1), std::fabs(r.v), std::fabs(r.v - 1)});

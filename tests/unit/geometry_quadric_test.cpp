@@ -5,36 +5,21 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
 
 #include "core/geometry/ellipsoid.h"
 #include "core/geometry/ray.h"
 #include "core/geometry/sphere.h"
+#include "support/long_double.h"
 
 using namespace specula;
 
 namespace {
 
-using LD = long double;
+using test::LD;
+using test::LV;
+using test::Rng;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr LD kPiL = 3.141592653589793238462643383279502884L;
-
-struct V {
-  LD x = 0, y = 0, z = 0;
-  V() = default;
-  V(LD a, LD b, LD c) : x(a), y(b), z(c) {}
-  explicit V(Vec3 v) : x(v.x), y(v.y), z(v.z) {}
-  V operator+(V o) const { return {x + o.x, y + o.y, z + o.z}; }
-  V operator-(V o) const { return {x - o.x, y - o.y, z - o.z}; }
-  V operator*(LD s) const { return {x * s, y * s, z * s}; }
-  LD operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-};
-LD dotL(V a, V b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-LD lenL(V a) { return std::sqrt(dotL(a, a)); }
-V normL(V a) { return a * (1 / lenL(a)); }
-V absL(V a) { return {std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}; }
-Vec3 toF(V a) { return Vec3(float(a.x), float(a.y), float(a.z)); }
-LD diffL(Vec3 a, V b) { return lenL(V(a) - b); }
 
 // Nearest root t > tmin of |f + t d| = 1 (unit sphere), plus how far the line passes from the
 // silhouette (perpendicular distance - 1) and the half chord (both in unit-sphere units).
@@ -43,7 +28,7 @@ struct UnitSolve {
   LD t = 0, tFar = 0, sil = 0, halfChord = 0;
   bool inside = false;
 };
-UnitSolve solveUnit(V f, V d, LD tmin) {
+UnitSolve solveUnit(LV f, LV d, LD tmin) {
   UnitSolve s;
   const LD a = dotL(d, d), b = dotL(f, d), c = dotL(f, f) - 1;
   s.inside = c < 0;
@@ -68,11 +53,11 @@ UnitSolve solveUnit(V f, V d, LD tmin) {
 }
 
 // Spherical parametrisation of the unit sphere: u = phi / 2pi, v = theta / pi about +y.
-V unitSpherePoint(LD u, LD v) {
+LV unitSpherePoint(LD u, LD v) {
   const LD th = kPiL * v, ph = 2 * kPiL * u;
   return {std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)};
 }
-void unitSphereUV(V p, LD& u, LD& v) {
+void unitSphereUV(LV p, LD& u, LD& v) {
   v = std::acos(std::clamp<LD>(p.y, -1, 1)) / kPiL;
   LD ph = std::atan2(p.z, p.x);
   if (ph < 0) ph += 2 * kPiL;
@@ -83,25 +68,11 @@ LD circularDiff(LD a, LD b) {  // u wraps at 1
   return std::min(d, 1 - d);
 }
 
-struct Rng {
-  std::mt19937 gen;
-  explicit Rng(unsigned seed) : gen(seed) {}
-  LD uni(LD lo, LD hi) { return std::uniform_real_distribution<double>(double(lo), double(hi))(gen); }
-  LD logUni(LD lo, LD hi) { return std::exp(uni(std::log(lo), std::log(hi))); }
-  V dir() {
-    std::normal_distribution<double> n;
-    V v(n(gen), n(gen), n(gen));
-    return normL(v);
-  }
-  V inBall() { return dir() * std::cbrt(uni(0, 1)); }
-  int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(gen); }
-};
-
 // Random direction w (unit, in float) with cos(w, n) in [cmin, cmax] (signed).
 Vec3 directionWithCosine(Rng& rng, Vec3 n, LD cmin, LD cmax) {
   for (;;) {
-    V w = rng.dir();
-    const LD c = dotL(w, V(n));
+    LV w = rng.dir();
+    const LD c = dotL(w, LV(n));
     if (c >= cmin && c <= cmax) return toF(w);
   }
 }
@@ -122,7 +93,7 @@ SphereCase randomSphere(Rng& rng, LD maxCenterOverRadius) {
 
 UnitSolve sphereRef(const SphereCase& s, Vec3 o, Vec3 d, LD tmin) {
   const LD r = s.r;
-  return solveUnit((V(o) - V(s.c)) * (1 / r), V(d) * (1 / r), tmin);
+  return solveUnit((LV(o) - LV(s.c)) * (1 / r), LV(d) * (1 / r), tmin);
 }
 
 TEST(SphereTest, RandomRaysMatchLongDoubleReference) {
@@ -134,11 +105,11 @@ TEST(SphereTest, RandomRaysMatchLongDoubleReference) {
     const SphereCase sc = randomSphere(rng, 1e3);
     const Sphere sphere(sc.c, sc.r);
     const bool inside = rng.uni(0, 1) < 0.25;
-    const V c(sc.c);
-    const V o = c + rng.dir() * (LD(sc.r) * (inside ? rng.uni(0, 0.95) : rng.uni(1.05, 20)));
-    const V target = c + rng.inBall() * (LD(sc.r) * 1.3);
+    const LV c(sc.c);
+    const LV o = c + rng.dir() * (LD(sc.r) * (inside ? rng.uni(0, 0.95) : rng.uni(1.05, 20)));
+    const LV target = c + rng.inBall() * (LD(sc.r) * 1.3);
     const Vec3 of = toF(o);
-    const Vec3 df = toF((target - V(of)) * rng.logUni(1e-2, 1e2) * (1 / LD(sc.r)));
+    const Vec3 df = toF((target - LV(of)) * rng.logUni(1e-2, 1e2) * (1 / LD(sc.r)));
     const Ray ray{of, df};
     float t = -1;
     const bool hit = sphere.intersect(ray, 0.0f, kInf, t);
@@ -162,11 +133,11 @@ TEST(SphereTest, RandomRaysMatchLongDoubleReference) {
       maxRelTGrazing = std::max(maxRelTGrazing, relT);
     }
     const SurfaceHit h = sphere.surface(ray, t);
-    const V pRef = V(of) + V(df) * ref.t;
-    const V nRef = (pRef - c) * (1 / LD(sc.r));
+    const LV pRef = LV(of) + LV(df) * ref.t;
+    const LV nRef = (pRef - c) * (1 / LD(sc.r));
     // The reported error box must reach the true surface along the normal.
-    const LD surfDist = std::fabs(lenL(V(h.p) - c) - sc.r);
-    const LD bound = dotL(absL(V(h.ng)), V(h.pError));
+    const LD surfDist = std::fabs(lengthL(LV(h.p) - c) - sc.r);
+    const LD bound = dotL(absL(LV(h.ng)), LV(h.pError));
     maxSurfDistOverBound = std::max(maxSurfDistOverBound, surfDist / bound);
     EXPECT_LE(surfDist, bound) << "pError does not cover the hit, case " << i;
     EXPECT_EQ(h.ns, h.ng);
@@ -185,8 +156,8 @@ TEST(SphereTest, RandomRaysMatchLongDoubleReference) {
       EXPECT_LT(circularDiff(h.uv.x, uRef), 1e-5L) << "case " << i;
       // Tangents against central differences of p(u, v) = c + r S(u, v).
       const LD e = 1e-7L;
-      const V fdU = (unitSpherePoint(uRef + e, vRef) - unitSpherePoint(uRef - e, vRef)) * (LD(sc.r) / (2 * e));
-      const V fdV = (unitSpherePoint(uRef, vRef + e) - unitSpherePoint(uRef, vRef - e)) * (LD(sc.r) / (2 * e));
+      const LV fdU = (unitSpherePoint(uRef + e, vRef) - unitSpherePoint(uRef - e, vRef)) * (LD(sc.r) / (2 * e));
+      const LV fdV = (unitSpherePoint(uRef, vRef + e) - unitSpherePoint(uRef, vRef - e)) * (LD(sc.r) / (2 * e));
       const LD errU = diffL(h.dpdu, fdU) / (2 * kPiL * sc.r), errV = diffL(h.dpdv, fdV) / (kPiL * sc.r);
       maxDpdu = std::max(maxDpdu, errU);
       maxDpdv = std::max(maxDpdv, errV);
@@ -245,9 +216,9 @@ TEST(SphereTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
   for (int i = 0; i < 5000; ++i) {
     const SphereCase sc = randomSphere(rng, 1e4);
     const Sphere sphere(sc.c, sc.r);
-    const V c(sc.c);
+    const LV c(sc.c);
     const Vec3 of = toF(c + rng.dir() * (LD(sc.r) * rng.uni(1.5, 10)));
-    const Vec3 df = toF(c + rng.inBall() * (LD(sc.r) * 0.9) - V(of));
+    const Vec3 df = toF(c + rng.inBall() * (LD(sc.r) * 0.9) - LV(of));
     float t;
     if (!sphere.intersect({of, df}, 0, kInf, t)) continue;
     const SurfaceHit h = sphere.surface({of, df}, t);
@@ -264,7 +235,7 @@ TEST(SphereTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
       const LD rel = std::fabs(tin - refIn.t) / refIn.t;
       // Leaving at a grazing angle the chord is ill-conditioned: an origin error of ~eps r along
       // the normal (below the float spacing of the origin itself) changes it by ~eps / cos^2.
-      const LD cosIn = std::fabs(dotL(normL(V(win)), V(h.ng)));
+      const LD cosIn = std::fabs(dotL(normalizeL(LV(win)), LV(h.ng)));
       const LD tol = 1e-4L + 1e-7L / (cosIn * cosIn);
       if (cosIn >= 0.05) maxRelTFar = std::max(maxRelTFar, rel);
       else maxRelTFarGrazing = std::max(maxRelTFarGrazing, rel * cosIn * cosIn);
@@ -295,9 +266,8 @@ struct EllipsoidCase {
   LD len2[3];
   LD inv[3][3];  // exact M^-1 (rows), M = [a0 a1 a2]
   void finish() {
-    V col[3] = {V(a[0]), V(a[1]), V(a[2])};
-    auto cr = [](V x, V y) { return V(x.y * y.z - x.z * y.y, x.z * y.x - x.x * y.z, x.x * y.y - x.y * y.x); };
-    const V r[3] = {cr(col[1], col[2]), cr(col[2], col[0]), cr(col[0], col[1])};
+    LV col[3] = {LV(a[0]), LV(a[1]), LV(a[2])};
+    const LV r[3] = {crossL(col[1], col[2]), crossL(col[2], col[0]), crossL(col[0], col[1])};
     const LD det = dotL(col[0], r[0]);
     for (int i = 0; i < 3; ++i) {
       len2[i] = dotL(col[i], col[i]);
@@ -339,37 +309,37 @@ EllipsoidCase randomEllipsoid(Rng& rng, LD maxRatio, LD maxCenterOverSize) {
   ec.c = toF(rng.dir() * (size * rng.logUni(1e-3, maxCenterOverSize)));
   return ec;
 }
-V toLocalRef(const EllipsoidCase& e, V v) {
-  const V r0(e.inv[0][0], e.inv[0][1], e.inv[0][2]), r1(e.inv[1][0], e.inv[1][1], e.inv[1][2]),
+LV toLocalRef(const EllipsoidCase& e, LV v) {
+  const LV r0(e.inv[0][0], e.inv[0][1], e.inv[0][2]), r1(e.inv[1][0], e.inv[1][1], e.inv[1][2]),
       r2(e.inv[2][0], e.inv[2][1], e.inv[2][2]);
   return {dotL(v, r0), dotL(v, r1), dotL(v, r2)};
 }
-V gradientRef(const EllipsoidCase& e, V l) {  // M^-T p' (half the gradient of |M^-1 x|^2)
-  return V(e.inv[0][0], e.inv[0][1], e.inv[0][2]) * l.x + V(e.inv[1][0], e.inv[1][1], e.inv[1][2]) * l.y +
-         V(e.inv[2][0], e.inv[2][1], e.inv[2][2]) * l.z;
+LV gradientRef(const EllipsoidCase& e, LV l) {  // M^-T p' (half the gradient of |M^-1 x|^2)
+  return LV(e.inv[0][0], e.inv[0][1], e.inv[0][2]) * l.x + LV(e.inv[1][0], e.inv[1][1], e.inv[1][2]) * l.y +
+         LV(e.inv[2][0], e.inv[2][1], e.inv[2][2]) * l.z;
 }
-V toWorldRef(const EllipsoidCase& e, V l) { return V(e.a[0]) * l.x + V(e.a[1]) * l.y + V(e.a[2]) * l.z; }
-V normalRef(const EllipsoidCase& e, V l) { return normL(gradientRef(e, l)); }
-UnitSolve ellipsoidRefL(const EllipsoidCase& e, V o, V d, LD tmin) {
-  return solveUnit(toLocalRef(e, o - V(e.c)), toLocalRef(e, d), tmin);
+LV toWorldRef(const EllipsoidCase& e, LV l) { return LV(e.a[0]) * l.x + LV(e.a[1]) * l.y + LV(e.a[2]) * l.z; }
+LV normalRef(const EllipsoidCase& e, LV l) { return normalizeL(gradientRef(e, l)); }
+UnitSolve ellipsoidRefL(const EllipsoidCase& e, LV o, LV d, LD tmin) {
+  return solveUnit(toLocalRef(e, o - LV(e.c)), toLocalRef(e, d), tmin);
 }
-UnitSolve ellipsoidRef(const EllipsoidCase& e, Vec3 o, Vec3 d, LD tmin) { return ellipsoidRefL(e, V(o), V(d), tmin); }
+UnitSolve ellipsoidRef(const EllipsoidCase& e, Vec3 o, Vec3 d, LD tmin) { return ellipsoidRefL(e, LV(o), LV(d), tmin); }
 
 // Conditioning of t: the largest change of the exact root nearest to tRef when the origin moves by
 // delta along any axis or the direction turns by eps. A float solve is backward stable when its
 // error is a small multiple of this (the float origin itself is only known to ~eps |o|).
-LD tSensitivity(const EllipsoidCase& e, V o, V d, LD tRef, LD delta) {
+LD tSensitivity(const EllipsoidCase& e, LV o, LV d, LD tRef, LD delta) {
   const LD epsF = std::numeric_limits<float>::epsilon() / 2;
   LD worst = 0;
   for (int axis = 0; axis < 3; ++axis) {
     for (int sgn = -1; sgn <= 1; sgn += 2) {
-      V step;
-      if (axis == 0) step = V(1, 0, 0);
-      if (axis == 1) step = V(0, 1, 0);
-      if (axis == 2) step = V(0, 0, 1);
+      LV step;
+      if (axis == 0) step = LV(1, 0, 0);
+      if (axis == 1) step = LV(0, 1, 0);
+      if (axis == 2) step = LV(0, 0, 1);
       for (int which = 0; which < 2; ++which) {
-        const V o2 = which == 0 ? o + step * (sgn * delta) : o;
-        const V d2 = which == 1 ? d + step * (sgn * epsF * lenL(d)) : d;
+        const LV o2 = which == 0 ? o + step * (sgn * delta) : o;
+        const LV d2 = which == 1 ? d + step * (sgn * epsF * lengthL(d)) : d;
         const UnitSolve r = ellipsoidRefL(e, o2, d2, -std::numeric_limits<LD>::infinity());
         LD change = std::numeric_limits<LD>::infinity();  // tangent-broken: no root at all
         if (r.hit) change = std::min(std::fabs(r.t - tRef), std::fabs(r.tFar - tRef));
@@ -381,9 +351,9 @@ LD tSensitivity(const EllipsoidCase& e, V o, V d, LD tRef, LD delta) {
 }
 LD maxAxisLength(const EllipsoidCase& e) { return std::sqrt(std::max({e.len2[0], e.len2[1], e.len2[2]})); }
 // First-order distance of a world point to the surface: (|x'|^2 - 1) / |grad|.
-LD surfaceDistanceRef(const EllipsoidCase& e, V p) {
-  const V l = toLocalRef(e, p - V(e.c));
-  return std::fabs(dotL(l, l) - 1) / (2 * lenL(gradientRef(e, l)));
+LD surfaceDistanceRef(const EllipsoidCase& e, LV p) {
+  const LV l = toLocalRef(e, p - LV(e.c));
+  return std::fabs(dotL(l, l) - 1) / (2 * lengthL(gradientRef(e, l)));
 }
 
 struct EllipsoidStats {
@@ -397,10 +367,10 @@ void runEllipsoidRays(unsigned seed, LD maxRatio, int n, bool strict, EllipsoidS
     const EllipsoidCase ec = randomEllipsoid(rng, maxRatio, 1e2);
     const Ellipsoid ell(ec.c, ec.a[0], ec.a[1], ec.a[2]);
     const bool inside = rng.uni(0, 1) < 0.25;
-    const V c(ec.c);
+    const LV c(ec.c);
     const Vec3 of = toF(c + toWorldRef(ec, rng.dir() * (inside ? rng.uni(0, 0.9) : rng.uni(1.1, 6))));
-    const V target = c + toWorldRef(ec, rng.inBall() * 1.3);
-    const Vec3 df = toF((target - V(of)) * rng.logUni(1e-1, 1e1));
+    const LV target = c + toWorldRef(ec, rng.inBall() * 1.3);
+    const Vec3 df = toF((target - LV(of)) * rng.logUni(1e-1, 1e1));
     const Ray ray{of, df};
     float t = -1;
     const bool hit = ell.intersect(ray, 0, kInf, t);
@@ -417,14 +387,14 @@ void runEllipsoidRays(unsigned seed, LD maxRatio, int n, bool strict, EllipsoidS
     }
     ++st.hits;
     const SurfaceHit h = ell.surface(ray, t);
-    const LD dist = surfaceDistanceRef(ec, V(h.p)), bound = dotL(absL(V(h.ng)), V(h.pError));
+    const LD dist = surfaceDistanceRef(ec, LV(h.p)), bound = dotL(absL(LV(h.ng)), LV(h.pError));
     st.maxBound = std::max(st.maxBound, dist / bound);
     EXPECT_LE(dist, bound) << "pError does not cover the hit, case " << i;
     EXPECT_NEAR(length(h.ng), 1.0f, 1e-6f);
     // Backward error of t in units of eps (|o - c| + t |d| + largest semi-axis) of origin motion.
     const LD epsF = std::numeric_limits<float>::epsilon() / 2;
-    const LD unit = epsF * (lenL(V(of) - c) + ref.t * lenL(V(df)) + maxAxisLength(ec));
-    const LD sens = tSensitivity(ec, V(of), V(df), ref.t, unit);
+    const LD unit = epsF * (lengthL(LV(of) - c) + ref.t * lengthL(LV(df)) + maxAxisLength(ec));
+    const LD sens = tSensitivity(ec, LV(of), LV(df), ref.t, unit);
     const LD backward = std::fabs(t - ref.t) / (sens + 1e-7L * ref.t);
     st.maxBackward = std::max(st.maxBackward, backward);
     EXPECT_LT(backward, 4) << "t error beyond the conditioning, case " << i << " t=" << t << " ref=" << double(ref.t);
@@ -432,15 +402,15 @@ void runEllipsoidRays(unsigned seed, LD maxRatio, int n, bool strict, EllipsoidS
     const LD relT = std::fabs(t - ref.t) / ref.t;
     st.maxRelT = std::max(st.maxRelT, relT);
     EXPECT_LT(relT, 1e-5L) << "case " << i;
-    const V pRef = V(of) + V(df) * ref.t;
-    const V lRef = toLocalRef(ec, pRef - c);
-    const V nRef = normalRef(ec, lRef);
+    const LV pRef = LV(of) + LV(df) * ref.t;
+    const LV lRef = toLocalRef(ec, pRef - c);
+    const LV nRef = normalRef(ec, lRef);
     // The normal is as well conditioned as the position allows: |dn/dx| <= |A| / |A x| with
     // A = M^-T M^-1. Strict 1e-5 where that sensitivity times the position error is negligible.
     const LD minLen2 = std::min({ec.len2[0], ec.len2[1], ec.len2[2]});
-    const V g = gradientRef(ec, lRef);
-    const LD sensN = (1 / minLen2) / lenL(g);
-    const LD posErr = std::fabs(t - ref.t) * lenL(V(df)) + lenL(V(h.pError));
+    const LV g = gradientRef(ec, lRef);
+    const LD sensN = (1 / minLen2) / lengthL(g);
+    const LD posErr = std::fabs(t - ref.t) * lengthL(LV(df)) + lengthL(LV(h.pError));
     const LD tolN = 1e-5L + 4 * sensN * posErr;
     const LD errN = diffL(h.ng, nRef);
     st.maxNOverTol = std::max(st.maxNOverTol, errN / tolN);
@@ -450,15 +420,15 @@ void runEllipsoidRays(unsigned seed, LD maxRatio, int n, bool strict, EllipsoidS
     LD uRef, vRef;
     unitSphereUV(lRef, uRef, vRef);
     const LD sinTh = std::sin(kPiL * vRef);
-    const LD localErr = 2 * lenL(toLocalRef(ec, V(h.p) - pRef));  // conditioning allowance
+    const LD localErr = 2 * lengthL(toLocalRef(ec, LV(h.p) - pRef));  // conditioning allowance
     const LD tolUV = 1e-5L + localErr / std::max<LD>(sinTh, 1e-3);
     EXPECT_LT(std::fabs(h.uv.y - vRef), tolUV) << "case " << i;
     if (sinTh > 0.1) {
       EXPECT_LT(circularDiff(h.uv.x, uRef), tolUV) << "case " << i;
       st.maxUV = std::max({st.maxUV, circularDiff(h.uv.x, uRef), std::fabs(h.uv.y - vRef)});
       const LD e = 1e-7L;
-      const V fdU = toWorldRef(ec, (unitSpherePoint(uRef + e, vRef) - unitSpherePoint(uRef - e, vRef)) * (1 / (2 * e)));
-      const V fdV = toWorldRef(ec, (unitSpherePoint(uRef, vRef + e) - unitSpherePoint(uRef, vRef - e)) * (1 / (2 * e)));
+      const LV fdU = toWorldRef(ec, (unitSpherePoint(uRef + e, vRef) - unitSpherePoint(uRef - e, vRef)) * (1 / (2 * e)));
+      const LV fdV = toWorldRef(ec, (unitSpherePoint(uRef, vRef + e) - unitSpherePoint(uRef, vRef - e)) * (1 / (2 * e)));
       const LD scale = std::sqrt(ec.len2[0] + ec.len2[1] + ec.len2[2]);
       const LD errD = std::max(diffL(h.dpdu, fdU) / (2 * kPiL), diffL(h.dpdv, fdV) / kPiL) / scale;
       st.maxD = std::max(st.maxD, errD);
@@ -524,7 +494,7 @@ TEST(EllipsoidTest, BoundsContainRandomSurfacePoints) {
     const EllipsoidCase ec = randomEllipsoid(rng, 1e3, 10);
     const Bounds3 b = Ellipsoid(ec.c, ec.a[0], ec.a[1], ec.a[2]).bounds();
     for (int k = 0; k < 50; ++k) {
-      const V p = V(ec.c) + toWorldRef(ec, rng.dir());
+      const LV p = LV(ec.c) + toWorldRef(ec, rng.dir());
       for (int j = 0; j < 3; ++j) {
         EXPECT_LE(b.lo[j], p[j]);
         EXPECT_GE(b.hi[j], p[j]);
@@ -552,11 +522,11 @@ TEST(EllipsoidTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
     // this allows |c| up to about a_max; at ratio 10, |c| up to ~2e4 a_max).
     const LD aMax = maxAxisLength(ec), aMin = std::sqrt(std::min({ec.len2[0], ec.len2[1], ec.len2[2]}));
     const LD maxC = std::max<LD>(aMin * aMin / aMax / (4 * gammaBound(2)) - aMax, 0);
-    if (lenL(V(ec.c)) > maxC) ec.c = toF(V(ec.c) * (maxC / lenL(V(ec.c))));
+    if (lengthL(LV(ec.c)) > maxC) ec.c = toF(LV(ec.c) * (maxC / lengthL(LV(ec.c))));
     const Ellipsoid ell(ec.c, ec.a[0], ec.a[1], ec.a[2]);
-    const V c(ec.c);
+    const LV c(ec.c);
     const Vec3 of = toF(c + toWorldRef(ec, rng.dir() * rng.uni(1.5, 6)));
-    const Vec3 df = toF(c + toWorldRef(ec, rng.inBall() * 0.9) - V(of));
+    const Vec3 df = toF(c + toWorldRef(ec, rng.inBall() * 0.9) - LV(of));
     float t;
     if (!ell.intersect({of, df}, 0, kInf, t)) continue;
     const SurfaceHit h = ell.surface({of, df}, t);
@@ -577,8 +547,8 @@ TEST(EllipsoidTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
       ASSERT_TRUE(refIn.hit);
       const LD rel = std::fabs(tin - refIn.tFar) / refIn.tFar;
       const LD epsF = std::numeric_limits<float>::epsilon() / 2;
-      const LD unit = epsF * (lenL(V(oin) - V(ec.c)) + refIn.tFar * lenL(V(win)) + maxAxisLength(ec));
-      const LD backward = std::fabs(tin - refIn.tFar) / (tSensitivity(ec, V(oin), V(win), refIn.tFar, unit) +
+      const LD unit = epsF * (lengthL(LV(oin) - LV(ec.c)) + refIn.tFar * lengthL(LV(win)) + maxAxisLength(ec));
+      const LD backward = std::fabs(tin - refIn.tFar) / (tSensitivity(ec, LV(oin), LV(win), refIn.tFar, unit) +
                                                         1e-7L * refIn.tFar);
       maxRel = std::max(maxRel, rel);
       maxBackward = std::max(maxBackward, backward);

@@ -7,45 +7,19 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
 
 #include "core/geometry/ray.h"
 #include "core/geometry/triangle_mesh.h"
+#include "support/long_double.h"
 
 using namespace specula;
 
 namespace {
 
-using LD = long double;
+using test::LD;
+using test::LV;
+using test::Rng;
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-struct V {
-  LD x = 0, y = 0, z = 0;
-  V() = default;
-  V(LD a, LD b, LD c) : x(a), y(b), z(c) {}
-  explicit V(Vec3 v) : x(v.x), y(v.y), z(v.z) {}
-  V operator+(V o) const { return {x + o.x, y + o.y, z + o.z}; }
-  V operator-(V o) const { return {x - o.x, y - o.y, z - o.z}; }
-  V operator*(LD s) const { return {x * s, y * s, z * s}; }
-};
-LD dotL(V a, V b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V crossL(V a, V b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-LD lenL(V a) { return std::sqrt(dotL(a, a)); }
-V normL(V a) { return a * (1 / lenL(a)); }
-V absL(V a) { return {std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}; }
-Vec3 toF(V a) { return Vec3(float(a.x), float(a.y), float(a.z)); }
-LD diffL(Vec3 a, V b) { return lenL(V(a) - b); }
-
-struct Rng {
-  std::mt19937 gen;
-  explicit Rng(unsigned seed) : gen(seed) {}
-  LD uni(LD lo, LD hi) { return std::uniform_real_distribution<double>(double(lo), double(hi))(gen); }
-  LD logUni(LD lo, LD hi) { return std::exp(uni(std::log(lo), std::log(hi))); }
-  V dir() {
-    std::normal_distribution<double> n;
-    return normL(V(n(gen), n(gen), n(gen)));
-  }
-};
 
 // One Embree scene holding one triangle mesh (the raw API: these tests check the conventions
 // triangleSurface relies on, b1 = Embree u, b2 = Embree v, independent of the engine's wrapper).
@@ -109,22 +83,22 @@ struct TriRef {
   LD t = 0, b1 = 0, b2 = 0;
   LD minBary() const { return std::min({1 - b1 - b2, b1, b2}); }
 };
-TriRef triRef(const TriangleMesh& m, unsigned prim, V o, V d) {
-  const V p0(m.positions[m.indices[prim][0]]), p1(m.positions[m.indices[prim][1]]), p2(m.positions[m.indices[prim][2]]);
-  const V e1 = p1 - p0, e2 = p2 - p0, s = o - p0;
-  const V pv = crossL(d, e2);
+TriRef triRef(const TriangleMesh& m, unsigned prim, LV o, LV d) {
+  const LV p0(m.positions[m.indices[prim][0]]), p1(m.positions[m.indices[prim][1]]), p2(m.positions[m.indices[prim][2]]);
+  const LV e1 = p1 - p0, e2 = p2 - p0, s = o - p0;
+  const LV pv = crossL(d, e2);
   const LD det = dotL(e1, pv);
   TriRef r;
   if (det == 0) return r;
   r.b1 = dotL(s, pv) / det;
-  const V qv = crossL(s, e1);
+  const LV qv = crossL(s, e1);
   r.b2 = dotL(d, qv) / det;
   r.t = dotL(e2, qv) / det;
   r.inside = r.b1 >= 0 && r.b2 >= 0 && r.b1 + r.b2 <= 1;
   return r;
 }
 // Nearest positive hit over the whole mesh.
-bool meshRef(const TriangleMesh& m, V o, V d, unsigned& prim, TriRef& best) {
+bool meshRef(const TriangleMesh& m, LV o, LV d, unsigned& prim, TriRef& best) {
   bool any = false;
   for (unsigned i = 0; i < m.indices.size(); ++i) {
     const TriRef r = triRef(m, i, o, d);
@@ -143,12 +117,12 @@ TriangleMesh randomOctahedron(Rng& rng, LD maxOffsetOverSize, LD& size) {
   TriangleMesh m;
   size = rng.logUni(1e-2, 1e2);
   const Mat3 rot = Mat3::rotationXYZDegrees(Vec3(float(rng.uni(0, 360)), float(rng.uni(0, 360)), float(rng.uni(0, 360))));
-  const V offset = rng.dir() * (size * rng.logUni(1e-3, maxOffsetOverSize));
-  const V axes[6] = {V(1, 0, 0), V(-1, 0, 0), V(0, 1, 0), V(0, -1, 0), V(0, 0, 1), V(0, 0, -1)};
-  for (const V& a : axes) {
-    const V local = a * (size * rng.logUni(0.2, 1));
-    m.positions.push_back(toF(V(rot * toF(local)) + offset));
-    m.normals.push_back(toF(normL(V(rot * toF(a)) + rng.dir() * 0.3)));
+  const LV offset = rng.dir() * (size * rng.logUni(1e-3, maxOffsetOverSize));
+  const LV axes[6] = {LV(1, 0, 0), LV(-1, 0, 0), LV(0, 1, 0), LV(0, -1, 0), LV(0, 0, 1), LV(0, 0, -1)};
+  for (const LV& a : axes) {
+    const LV local = a * (size * rng.logUni(0.2, 1));
+    m.positions.push_back(toF(LV(rot * toF(local)) + offset));
+    m.normals.push_back(toF(normalizeL(LV(rot * toF(a)) + rng.dir() * 0.3)));
     m.uvs.emplace_back(float(rng.uni(-2, 2)), float(rng.uni(-2, 2)));
   }
   // Faces (x, y, z signs): winding (x, y, z) is outward for the +,+,+ octant.
@@ -163,9 +137,9 @@ TriangleMesh randomOctahedron(Rng& rng, LD maxOffsetOverSize, LD& size) {
   return m;
 }
 
-V centroid(const TriangleMesh& m) {
-  V c;
-  for (const Vec3& p : m.positions) c = c + V(p);
+LV centroid(const TriangleMesh& m) {
+  LV c;
+  for (const Vec3& p : m.positions) c = c + LV(p);
   return c * (LD(1) / m.positions.size());
 }
 
@@ -173,10 +147,10 @@ TEST(TriangleTest, OctahedronWindingIsOutward) {
   Rng rng(1);
   LD size;
   const TriangleMesh m = randomOctahedron(rng, 1, size);
-  const V c = centroid(m);
+  const LV c = centroid(m);
   for (uint32_t i = 0; i < m.indices.size(); ++i) {
     const SurfaceHit h = triangleSurface(m, i, 1.0f / 3, 1.0f / 3);
-    EXPECT_GT(dotL(V(h.ng), V(h.p) - c), 0) << "triangle " << i;
+    EXPECT_GT(dotL(LV(h.ng), LV(h.p) - c), 0) << "triangle " << i;
   }
 }
 
@@ -189,14 +163,14 @@ TEST(TriangleTest, RandomRaysMatchLongDoubleReference) {
     const TriangleMesh m = randomOctahedron(rng, 1e2, size);
     ASSERT_EQ(validateMesh(m), "");
     const EmbreeMesh em(m);
-    const V c = centroid(m);
+    const LV c = centroid(m);
     for (int r = 0; r < 100; ++r) {
       const Vec3 of = toF(c + rng.dir() * (size * rng.logUni(1.5, 20)));
-      const Vec3 df = toF((c + rng.dir() * (size * rng.uni(0, 1.2)) - V(of)) * rng.logUni(1e-2, 1e2));
+      const Vec3 df = toF((c + rng.dir() * (size * rng.uni(0, 1.2)) - LV(of)) * rng.logUni(1e-2, 1e2));
       const EmbreeMesh::Hit eh = em.trace(of, df);
       unsigned refPrim = 0;
       TriRef ref;
-      const bool refHit = meshRef(m, V(of), V(df), refPrim, ref);
+      const bool refHit = meshRef(m, LV(of), LV(df), refPrim, ref);
       if (eh.hit != refHit) {
         ++disagreements;
         EXPECT_LT(ref.minBary(), 1e-5L) << "hit/miss disagreement away from an edge";
@@ -217,28 +191,28 @@ TEST(TriangleTest, RandomRaysMatchLongDoubleReference) {
       }
       const SurfaceHit h = triangleSurface(m, eh.prim, eh.u, eh.v);
       const auto& tri = m.indices[eh.prim];
-      const V p0(m.positions[tri[0]]), p1(m.positions[tri[1]]), p2(m.positions[tri[2]]);
-      const V pRef = V(of) + V(df) * ref.t;
-      const LD scale = lenL(absL(p0) + absL(p1) + absL(p2));
+      const LV p0(m.positions[tri[0]]), p1(m.positions[tri[1]]), p2(m.positions[tri[2]]);
+      const LV pRef = LV(of) + LV(df) * ref.t;
+      const LD scale = lengthL(absL(p0) + absL(p1) + absL(p2));
       maxP = std::max(maxP, diffL(h.p, pRef) / scale);
       EXPECT_LT(diffL(h.p, pRef) / scale, 1e-5L);
-      const V nRef = normL(crossL(p1 - p0, p2 - p0));
+      const LV nRef = normalizeL(crossL(p1 - p0, p2 - p0));
       maxN = std::max(maxN, diffL(h.ng, nRef));
       EXPECT_LT(diffL(h.ng, nRef), 1e-6L);
       // On the triangle's plane within the error box.
-      const LD dist = std::fabs(dotL(nRef, V(h.p) - p0)), bound = dotL(absL(V(h.ng)), V(h.pError));
+      const LD dist = std::fabs(dotL(nRef, LV(h.p) - p0)), bound = dotL(absL(LV(h.ng)), LV(h.pError));
       maxDistOverBound = std::max(maxDistOverBound, dist / bound);
       EXPECT_LE(dist, bound);
       // Shading normal and uv at Embree's barycentrics (exact interpolation in long double).
       const LD b1 = eh.u, b2 = eh.v, b0 = 1 - b1 - b2;
-      V nsRef = normL(V(m.normals[tri[0]]) * b0 + V(m.normals[tri[1]]) * b1 + V(m.normals[tri[2]]) * b2);
+      LV nsRef = normalizeL(LV(m.normals[tri[0]]) * b0 + LV(m.normals[tri[1]]) * b1 + LV(m.normals[tri[2]]) * b2);
       if (dotL(nsRef, nRef) < 0) nsRef = nsRef * -1;
       maxNs = std::max(maxNs, diffL(h.ns, nsRef));
       EXPECT_LT(diffL(h.ns, nsRef), 1e-6L);
       ASSERT_TRUE(h.hasUV);
-      const V uv0(m.uvs[tri[0]].x, m.uvs[tri[0]].y, 0), uv1(m.uvs[tri[1]].x, m.uvs[tri[1]].y, 0),
+      const LV uv0(m.uvs[tri[0]].x, m.uvs[tri[0]].y, 0), uv1(m.uvs[tri[1]].x, m.uvs[tri[1]].y, 0),
           uv2(m.uvs[tri[2]].x, m.uvs[tri[2]].y, 0);
-      const V uvRef = uv0 * b0 + uv1 * b1 + uv2 * b2;
+      const LV uvRef = uv0 * b0 + uv1 * b1 + uv2 * b2;
       const LD errUV = std::max(std::fabs(h.uv.x - uvRef.x), std::fabs(h.uv.y - uvRef.y));
       maxUV = std::max(maxUV, errUV);
       EXPECT_LT(errUV, 1e-5L);
@@ -252,9 +226,9 @@ TEST(TriangleTest, RandomRaysMatchLongDoubleReference) {
         return p0 * (1 - c1 - c2) + p1 * c1 + p2 * c2;
       };
       const LD e = 1e-4L;
-      const V fdU = (P(uvRef.x + e, uvRef.y) - P(uvRef.x - e, uvRef.y)) * (1 / (2 * e));
-      const V fdV = (P(uvRef.x, uvRef.y + e) - P(uvRef.x, uvRef.y - e)) * (1 / (2 * e));
-      const LD errD = std::max(diffL(h.dpdu, fdU) / lenL(fdU), diffL(h.dpdv, fdV) / lenL(fdV));
+      const LV fdU = (P(uvRef.x + e, uvRef.y) - P(uvRef.x - e, uvRef.y)) * (1 / (2 * e));
+      const LV fdV = (P(uvRef.x, uvRef.y + e) - P(uvRef.x, uvRef.y - e)) * (1 / (2 * e));
+      const LD errD = std::max(diffL(h.dpdu, fdU) / lengthL(fdU), diffL(h.dpdv, fdV) / lengthL(fdV));
       // The float solve loses ~eps / |det| relative; the uv map conditioning bounds it.
       const LD cond = (std::fabs(a11) + std::fabs(a12)) * (std::fabs(a21) + std::fabs(a22)) / std::fabs(det);
       maxD = std::max(maxD, errD / cond);
@@ -279,34 +253,34 @@ TEST(TriangleTest, RaysLeavingTheSurfaceNeverSelfIntersect) {
     LD size;
     const TriangleMesh m = randomOctahedron(rng, 1e4, size);
     const EmbreeMesh em(m);
-    const V c = centroid(m);
+    const LV c = centroid(m);
     for (int r = 0; r < 20; ++r) {
       const Vec3 of = toF(c + rng.dir() * (size * rng.logUni(1.5, 20)));
-      const Vec3 df = toF(c + rng.dir() * (size * rng.uni(0, 0.2)) - V(of));
+      const Vec3 df = toF(c + rng.dir() * (size * rng.uni(0, 0.2)) - LV(of));
       const EmbreeMesh::Hit eh = em.trace(of, df);
       if (!eh.hit) continue;
       // Next to an edge the offset along this face's normal may cross the neighbouring face.
       if (std::min({1 - eh.u - eh.v, eh.u, eh.v}) < 1e-3f) continue;
       const SurfaceHit h = triangleSurface(m, eh.prim, eh.u, eh.v);
       for (int k = 0; k < 4; ++k) {
-        V w = rng.dir();
-        if (k >= 2) w = normL(w - V(h.ng) * (dotL(w, V(h.ng)) * (1 - 1e-2)));  // grazing
-        if (dotL(w, V(h.ng)) > 0) w = w * -1;
+        LV w = rng.dir();
+        if (k >= 2) w = normalizeL(w - LV(h.ng) * (dotL(w, LV(h.ng)) * (1 - 1e-2)));  // grazing
+        if (dotL(w, LV(h.ng)) > 0) w = w * -1;
         const Vec3 win = toF(w);
         const Vec3 oin = offsetRayOrigin(h.p, h.pError, h.ng, win);
         const EmbreeMesh::Hit in = em.trace(oin, win);
         unsigned refPrim;
         TriRef ref;
-        ASSERT_TRUE(meshRef(m, V(oin), V(win), refPrim, ref));
+        ASSERT_TRUE(meshRef(m, LV(oin), LV(win), refPrim, ref));
         ASSERT_TRUE(in.hit) << "inward ray escaped";
         EXPECT_NE(in.prim, eh.prim) << "self-hit at t=" << in.t;
         EXPECT_GT(in.t, 0.5 * ref.t) << "self-hit";
         // Embree's float test: t is good to ~eps of the coordinates over the incidence cosine.
         const auto& ft = m.indices[refPrim];
-        const V q0(m.positions[ft[0]]), q1(m.positions[ft[1]]), q2(m.positions[ft[2]]);
-        const LD cosFar = std::fabs(dotL(normL(crossL(q1 - q0, q2 - q0)), normL(V(win))));
-        const LD coords = lenL(V(oin)) + lenL(absL(q0) + absL(q1) + absL(q2));
-        const LD tol = 1e-6L + 16 * (std::numeric_limits<float>::epsilon() / 2) * coords / (ref.t * lenL(V(win)) * cosFar);
+        const LV q0(m.positions[ft[0]]), q1(m.positions[ft[1]]), q2(m.positions[ft[2]]);
+        const LD cosFar = std::fabs(dotL(normalizeL(crossL(q1 - q0, q2 - q0)), normalizeL(LV(win))));
+        const LD coords = lengthL(LV(oin)) + lengthL(absL(q0) + absL(q1) + absL(q2));
+        const LD tol = 1e-6L + 16 * (std::numeric_limits<float>::epsilon() / 2) * coords / (ref.t * lengthL(LV(win)) * cosFar);
         const LD rel = std::fabs(in.t - ref.t) / ref.t;
         maxRel = std::max(maxRel, rel / tol);
         EXPECT_LT(rel, tol);
@@ -379,7 +353,7 @@ TEST(MeshTest, TransformMeshMapsPointsAndNormals) {
   Rng rng(77);
   for (int i = 0; i < 200; ++i) {
     TriangleMesh m;
-    const V p0 = rng.dir(), p1 = rng.dir(), p2 = rng.dir();
+    const LV p0 = rng.dir(), p1 = rng.dir(), p2 = rng.dir();
     m.positions = {toF(p0), toF(p1), toF(p2)};
     m.indices = {{0, 1, 2}};
     const Vec3 n = triangleSurface(m, 0, 0.3f, 0.3f).ng;

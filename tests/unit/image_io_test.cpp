@@ -1,14 +1,13 @@
-// Image encode/decode through OpenImageIO: round trips, channel handling, limits, bad input.
+// Image encode/decode (PNG with libpng, the rest through the image I/O module): round trips,
+// channel handling, limits, bad input.
 #include <gtest/gtest.h>
-
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -17,6 +16,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -55,23 +55,17 @@ void writeBytes(const fs::path& p, const std::vector<unsigned char>& bytes) {
   f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
 }
 
-// Encodes raw values with OIIO directly (any channel count / type) into memory.
+// Encodes raw values with OIIO (through the module: any channel count / type) into memory.
 template <typename T>
-std::vector<unsigned char> rawEncode(const std::string& format, int w, int h, int nch,
-                                     OIIO::TypeDesc type, const std::vector<T>& data) {
-  OIIO::Filesystem::IOVecOutput vec;
-  auto out = OIIO::ImageOutput::create(format);
-  EXPECT_TRUE(out);
-  if (!out) return {};
-  out->set_ioproxy(&vec);
-  OIIO::ImageSpec spec(w, h, nch, type);
-  if (nch == 2) spec.alpha_channel = 1;
-  spec.attribute("oiio:UnassociatedAlpha", 1);  // data is stored as given, not un-premultiplied
-  EXPECT_TRUE(out->open("raw." + format, spec)) << out->geterror();
-  EXPECT_TRUE(out->write_image(type, data.data())) << out->geterror();
-  EXPECT_TRUE(out->close());
-  out.reset();
-  return vec.buffer();
+std::vector<unsigned char> rawEncode(const std::string& format, int w, int h, int nch, RawPixelType type,
+                                     const std::vector<T>& data) {
+  EXPECT_EQ(data.size(), size_t(w) * size_t(h) * size_t(nch));
+  try {
+    return encodeRawImage(format, w, h, nch, type, data.data());
+  } catch (const std::runtime_error& e) {
+    ADD_FAILURE() << e.what();
+    return {};
+  }
 }
 
 float expected8(float radiance, float exposure, Tonemap curve) {
@@ -176,17 +170,27 @@ TEST(ImageIoTest, ExrRoundTripWithinHalfPrecision) {
 
 TEST(ImageIoTest, ExrIsHalfFloatRgb) {
   const auto bytes = encodeImage(gradientImage(8, 4), ImageFormat::Exr, 1.0f, Tonemap::Clamp);
-  OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
-  auto in = OIIO::ImageInput::create("openexr");
-  ASSERT_TRUE(in);
-  in->set_ioproxy(&reader);
-  OIIO::ImageSpec spec;
-  ASSERT_TRUE(in->open("x.exr", spec));
-  EXPECT_EQ(spec.nchannels, 3);
-  EXPECT_EQ(spec.format, OIIO::TypeDesc::HALF);
-  EXPECT_EQ(spec.channelnames[0], "R");
-  EXPECT_EQ(spec.channelnames[2], "B");
-  in->close();
+  const ImageInfo info = probeImageMemory(bytes, "openexr");
+  EXPECT_EQ(info.channels, 3);
+  EXPECT_EQ(info.pixelType, "half");
+  ASSERT_EQ(info.channelNames.size(), 3u);
+  EXPECT_EQ(info.channelNames[0], "R");
+  EXPECT_EQ(info.channelNames[2], "B");
+  // Full float on request (the benches' reference images), the same values where half is exact.
+  const auto full = encodeExr(gradientImage(8, 4), ExrPixels::Float);
+  EXPECT_EQ(probeImageMemory(full, "openexr").pixelType, "float");
+  EXPECT_EQ(decodeImageMemory(full).rgb, gradientImage(8, 4).rgb);
+}
+
+// The file is a function of the pixels: no time of writing in it (OpenImageIO's default capDate),
+// so the same render gives the same bytes on any machine at any time (the cluster's merge).
+TEST(ImageIoTest, ExrCarriesNoTimeOfWriting) {
+  const auto bytes = encodeImage(gradientImage(8, 4), ImageFormat::Exr, 1.0f, Tonemap::Clamp);
+  const std::time_t now = std::time(nullptr);
+  char year[8];
+  std::strftime(year, sizeof year, "%Y:", std::gmtime(&now));
+  const std::string text(bytes.begin(), bytes.end());
+  EXPECT_EQ(text.find(year), std::string::npos) << "a date in the EXR header";
 }
 
 TEST(ImageIoTest, PngIs8BitRgb) {
@@ -194,17 +198,40 @@ TEST(ImageIoTest, PngIs8BitRgb) {
   ASSERT_GE(bytes.size(), 8u);
   EXPECT_EQ(bytes[0], 0x89);
   EXPECT_EQ(bytes[1], 'P');
-  OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
-  auto in = OIIO::ImageInput::create("png");
-  ASSERT_TRUE(in);
-  in->set_ioproxy(&reader);
-  OIIO::ImageSpec spec;
-  ASSERT_TRUE(in->open("x.png", spec));
-  EXPECT_EQ(spec.nchannels, 3);
-  EXPECT_EQ(spec.format, OIIO::TypeDesc::UINT8);
-  EXPECT_EQ(spec.width, 8);
-  EXPECT_EQ(spec.height, 4);
-  in->close();
+  const ImageInfo info = probeImageMemory(bytes, "png");
+  EXPECT_EQ(info.channels, 3);
+  EXPECT_EQ(info.pixelType, "uint8");
+  EXPECT_EQ(info.width, 8);
+  EXPECT_EQ(info.height, 4);
+  // The chunks, read by hand: IHDR (8-bit, colour type 2 = RGB, not interlaced), then sRGB.
+  ASSERT_GE(bytes.size(), 33u);
+  EXPECT_EQ(std::string(bytes.begin() + 12, bytes.begin() + 16), "IHDR");
+  EXPECT_EQ(bytes[24], 8);
+  EXPECT_EQ(bytes[25], 2);
+  EXPECT_EQ(bytes[28], 0);
+  const std::string all(bytes.begin(), bytes.end());
+  EXPECT_NE(all.find("sRGB"), std::string::npos);
+  EXPECT_NE(all.find("gAMA"), std::string::npos);
+}
+
+TEST(ImageIoTest, LibpngWriterMatchesOpenImageIoPixels) {
+  // The PNG writer used to be OpenImageIO's; libpng's must give the same pixels for the same
+  // 8-bit values: both decoded, compared exactly, on noise (every filter type gets used) and odd sizes.
+  std::mt19937 rng(7);
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {3, 5}, {64, 64}, {257, 31}}) {
+    FloatImage img(w, h);
+    for (float& v : img.rgb) v = float(rng() % 4096) / 2048.0f;
+    for (Tonemap curve : {Tonemap::Clamp, Tonemap::Exposure}) {
+      const std::vector<unsigned char> ours = encodeImage(img, ImageFormat::Png, 1.7f, curve);
+      std::vector<uint8_t> raw(img.rgb.size());
+      for (size_t i = 0; i < raw.size(); ++i) raw[i] = uint8_t(toSrgb8(img.rgb[i], 1.7f, curve));
+      const std::vector<unsigned char> oiio = rawEncode("png", w, h, 3, RawPixelType::UInt8, raw);
+      const FloatImage a = decodeImageMemory(ours), b = decodeImageMemory(oiio);
+      ASSERT_EQ(a.width, w);
+      ASSERT_EQ(a.height, h);
+      EXPECT_EQ(a.rgb, b.rgb) << w << "x" << h;
+    }
+  }
 }
 
 TEST(ImageIoTest, EncodeInMemoryEqualsWrittenFile) {
@@ -250,7 +277,7 @@ TEST(ImageIoTest, EncodeRejectsEmptyOrInconsistentImage) {
 
 TEST(ImageIoTest, DecodeGreyPngExpandsToRgb) {
   const std::vector<uint8_t> grey = {0, 51, 102, 255, 7, 200};
-  const FloatImage img = decodeImageMemory(rawEncode("png", 3, 2, 1, OIIO::TypeDesc::UINT8, grey));
+  const FloatImage img = decodeImageMemory(rawEncode("png", 3, 2, 1, RawPixelType::UInt8, grey));
   ASSERT_EQ(img.width, 3);
   ASSERT_EQ(img.height, 2);
   for (int i = 0; i < 6; ++i) {
@@ -264,7 +291,7 @@ TEST(ImageIoTest, DecodeGreyPngExpandsToRgb) {
 TEST(ImageIoTest, DecodeGreyAlphaPngDropsAlphaKeepsStoredValues) {
   // grey, alpha pairs; alpha must neither appear nor premultiply the grey.
   const std::vector<uint8_t> ga = {10, 255, 128, 128, 255, 0, 60, 30};
-  const FloatImage img = decodeImageMemory(rawEncode("png", 2, 2, 2, OIIO::TypeDesc::UINT8, ga));
+  const FloatImage img = decodeImageMemory(rawEncode("png", 2, 2, 2, RawPixelType::UInt8, ga));
   ASSERT_EQ(img.rgb.size(), 12u);
   for (int i = 0; i < 4; ++i) {
     const Color c = img.at(i % 2, i / 2);
@@ -277,7 +304,7 @@ TEST(ImageIoTest, DecodeGreyAlphaPngDropsAlphaKeepsStoredValues) {
 TEST(ImageIoTest, DecodeRgbaPngDropsAlphaKeepsStoredValues) {
   const std::vector<uint8_t> rgba = {255, 0, 0, 255,  10, 20, 30, 0,  200, 100, 50, 128,
                                      1, 2, 3, 4};
-  const FloatImage img = decodeImageMemory(rawEncode("png", 2, 2, 4, OIIO::TypeDesc::UINT8, rgba));
+  const FloatImage img = decodeImageMemory(rawEncode("png", 2, 2, 4, RawPixelType::UInt8, rgba));
   ASSERT_EQ(img.rgb.size(), 12u);
   for (int i = 0; i < 4; ++i)
     for (int c = 0; c < 3; ++c)
@@ -286,21 +313,21 @@ TEST(ImageIoTest, DecodeRgbaPngDropsAlphaKeepsStoredValues) {
 
 TEST(ImageIoTest, Decode16BitPngScalesToUnit) {
   const std::vector<uint16_t> rgb = {0, 65535, 32768, 1000, 2000, 3000};
-  const FloatImage img = decodeImageMemory(rawEncode("png", 2, 1, 3, OIIO::TypeDesc::UINT16, rgb));
+  const FloatImage img = decodeImageMemory(rawEncode("png", 2, 1, 3, RawPixelType::UInt16, rgb));
   for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(img.rgb[i], rgb[i] / 65535.0f, 1e-7f);
 }
 
 TEST(ImageIoTest, DecodeOtherFormatsFromMemory) {
   const std::vector<uint8_t> rgb = {255, 0, 0, 0, 255, 0, 0, 0, 255, 128, 128, 128};
   for (const char* format : {"tiff", "bmp", "targa", "pnm"}) {
-    const FloatImage img = decodeImageMemory(rawEncode(format, 2, 2, 3, OIIO::TypeDesc::UINT8, rgb));
+    const FloatImage img = decodeImageMemory(rawEncode(format, 2, 2, 3, RawPixelType::UInt8, rgb));
     ASSERT_EQ(img.width, 2) << format;
     ASSERT_EQ(img.height, 2) << format;
     for (size_t i = 0; i < 12; ++i) EXPECT_FLOAT_EQ(img.rgb[i], rgb[i] / 255.0f) << format << " " << i;
   }
   // JPEG is lossy: a flat image decodes close to its value.
   std::vector<uint8_t> flat(16 * 16 * 3, 100);
-  const FloatImage jpg = decodeImageMemory(rawEncode("jpeg", 16, 16, 3, OIIO::TypeDesc::UINT8, flat));
+  const FloatImage jpg = decodeImageMemory(rawEncode("jpeg", 16, 16, 3, RawPixelType::UInt8, flat));
   ASSERT_EQ(jpg.width, 16);
   for (float v : jpg.rgb) EXPECT_NEAR(v, 100.0f / 255.0f, 3.0f / 255.0f);
 }
@@ -313,7 +340,7 @@ TEST(ImageIoTest, DecodeGifAndWebpFromMemory) {
     flat[i + 2] = 90;
   }
   for (const char* format : {"gif", "webp"}) {
-    const FloatImage img = decodeImageMemory(rawEncode(format, 8, 6, 3, OIIO::TypeDesc::UINT8, flat));
+    const FloatImage img = decodeImageMemory(rawEncode(format, 8, 6, 3, RawPixelType::UInt8, flat));
     ASSERT_EQ(img.width, 8) << format;
     ASSERT_EQ(img.height, 6) << format;
     for (size_t i = 0; i < img.rgb.size(); ++i)
@@ -324,7 +351,7 @@ TEST(ImageIoTest, DecodeGifAndWebpFromMemory) {
 TEST(ImageIoTest, HeaderSizesCheckedBeforeReaderAllocates) {
   // GIF: the logical screen size (bytes 6..9) is checked before the reader allocates its canvas.
   std::vector<uint8_t> px(4 * 4 * 3, 100);
-  std::vector<unsigned char> gif = rawEncode("gif", 4, 4, 3, OIIO::TypeDesc::UINT8, px);
+  std::vector<unsigned char> gif = rawEncode("gif", 4, 4, 3, RawPixelType::UInt8, px);
   ASSERT_GE(gif.size(), 10u);
   gif[6] = gif[7] = gif[8] = gif[9] = 0xff;  // 65535 x 65535
   std::string msg = messageOf([&] { decodeImageMemory(gif, 1 << 20); });
@@ -357,7 +384,7 @@ TEST(ImageIoTest, MutatedImagesNeverCrash) {
   std::vector<uint8_t> px(24 * 16 * 3);
   for (size_t i = 0; i < px.size(); ++i) px[i] = uint8_t(i * 37 + i / 7);
   for (const char* format : {"png", "jpeg", "openexr", "tiff", "bmp", "gif", "webp", "targa", "hdr"}) {
-    const std::vector<unsigned char> good = rawEncode(format, 24, 16, 3, OIIO::TypeDesc::UINT8, px);
+    const std::vector<unsigned char> good = rawEncode(format, 24, 16, 3, RawPixelType::UInt8, px);
     ASSERT_FALSE(good.empty());
     EXPECT_NO_THROW(decodeImageMemory(good)) << format;
     for (int it = 0; it < 150; ++it) {

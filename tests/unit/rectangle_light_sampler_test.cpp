@@ -9,39 +9,27 @@
 #include <random>
 
 #include "core/shading/rectangle_light_sampler.h"
+#include "support/closed_forms.h"
+#include "support/long_double.h"
 
 namespace specula {
 namespace {
 
-using V = std::array<double, 3>;
-V sub(Vec3 a, Vec3 b) { return {double(a.x) - b.x, double(a.y) - b.y, double(a.z) - b.z}; }
-double dotd(const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double lend(const V& a) { return std::sqrt(dotd(a, a)); }
-V crossd(const V& a, const V& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+using test::LD;
+using test::LV;
 
 // Solid angle of triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983).
-double triangleSolidAngle(const V& a, const V& b, const V& c) {
-  const double num = std::fabs(dotd(a, crossd(b, c)));
-  const double la = lend(a), lb = lend(b), lc = lend(c);
-  const double den = la * lb * lc + dotd(a, b) * lc + dotd(a, c) * lb + dotd(b, c) * la;
-  double omega = 2.0 * std::atan2(num, den);
-  return omega < 0 ? omega + 2 * M_PI : omega;
+double triangleSolidAngle(LV a, LV b, LV c) {
+  const LD num = std::fabs(dotL(a, crossL(b, c)));
+  const LD la = lengthL(a), lb = lengthL(b), lc = lengthL(c);
+  const LD den = la * lb * lc + dotL(a, b) * lc + dotL(a, c) * lb + dotL(b, c) * la;
+  const LD omega = 2 * std::atan2(num, den);
+  return double(omega < 0 ? omega + 2 * M_PI : omega);
 }
 
 double rectSolidAngle(Vec3 corner, Vec3 eu, Vec3 ev, Vec3 x) {
-  const V a = sub(corner, x), b = sub(corner + eu, x), c = sub(corner + eu + ev, x), d = sub(corner + ev, x);
+  const LV o(x), a = LV(corner) - o, b = LV(corner + eu) - o, c = LV(corner + eu + ev) - o, d = LV(corner + ev) - o;
   return triangleSolidAngle(a, b, c) + triangleSolidAngle(a, c, d);
-}
-
-// Irradiance from a one-sided polygon (Lambert), receiver normal n.
-double lambertIrradiance(const std::vector<Vec3>& poly, Vec3 x, Vec3 n) {
-  double sum = 0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const V a = sub(poly[i], x), b = sub(poly[(i + 1) % poly.size()], x);
-    const V c = crossd(a, b);
-    sum += std::atan2(lend(c), dotd(a, b)) * (n.x * c[0] + n.y * c[1] + n.z * c[2]) / lend(c);
-  }
-  return 0.5 * std::fabs(sum);
 }
 
 // A 2 x 1 light at height 3; edge_u x edge_v = (0, -2, 0): it emits downwards.
@@ -111,7 +99,7 @@ TEST(RectangleLightSamplerTest, BothStrategiesConvergeToLambertAndSolidAngleHasL
   const Vec3 x(0.4f, 2.0f, 0.1f);  // close to the light: area sampling's 1/d^2 varies a lot
   const std::vector<Vec3> poly = {kLight.corner(), kLight.corner() + kLight.edgeU(),
                                   kLight.corner() + kLight.edgeU() + kLight.edgeV(), kLight.corner() + kLight.edgeV()};
-  const double ref = lambertIrradiance(poly, x, {0, 1, 0});
+  const double ref = test::polygonIrradiance(poly, x, {0, 1, 0}, 1.0);
   EXPECT_NEAR(estimateIrradiance(LightSampling::SolidAngle, x, 400000, 1), ref, 2e-3 * ref);
   EXPECT_NEAR(estimateIrradiance(LightSampling::Area, x, 400000, 2), ref, 5e-3 * ref);
   double seSolid = 0, seArea = 0;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "api/scene_loader.h"
+#include "support/loader_errors.h"
 
 using namespace specula;
 using namespace specula::api;
@@ -12,41 +13,13 @@ using json = nlohmann::json;
 
 namespace {
 
-json minimalScene() {
-  return {{"image", {{"width", 4}, {"height", 2}}},
-          {"camera", {{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}}},
-          {"objects", json::array()}};
-}
+using test::issuesOf;
+using test::minimalScene;
+using test::textIssues;
+using test::whatOf;
 
 json sphere(double radius) {
   return {{"type", "sphere"}, {"center", {0, 0, 0}}, {"radius", radius}, {"material", json::object()}};
-}
-
-std::vector<SceneIssue> issuesOf(const json& doc) {
-  try {
-    parseScene(doc, {});
-  } catch (const SceneError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-std::vector<SceneIssue> textIssues(const std::string& text) {
-  try {
-    parseSceneText(text, {});
-  } catch (const SceneError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-std::string whatOf(const json& doc) {
-  try {
-    parseScene(doc, {});
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "api/scene_loader.h"
+#include "support/loader_errors.h"
 
 using namespace specula;
 using namespace specula::api;
@@ -9,34 +10,15 @@ using json = nlohmann::json;
 
 namespace {
 
+using test::onlyIssue;
+
 json sceneWith(json materials, json objectMaterials, json textures = json::object()) {
-  json doc = {{"image", {{"width", 4}, {"height", 2}}},
-              {"camera", {{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}}},
-              {"textures", std::move(textures)},
-              {"materials", std::move(materials)},
-              {"objects", json::array()}};
+  json doc = test::minimalScene();
+  doc["textures"] = std::move(textures);
+  doc["materials"] = std::move(materials);
   for (auto& m : objectMaterials)
     doc["objects"].push_back({{"type", "sphere"}, {"center", {0, 0, 0}}, {"radius", 1}, {"material", m}});
   return doc;
-}
-
-std::vector<SceneIssue> issuesOf(const json& doc) {
-  try {
-    parseScene(doc, {});
-  } catch (const SceneError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-::testing::AssertionResult onlyIssue(const json& doc, const std::string& pointer, const std::string& text) {
-  const auto issues = issuesOf(doc);
-  if (issues.size() == 1 && issues[0].pointer == pointer && issues[0].message.find(text) != std::string::npos)
-    return ::testing::AssertionSuccess();
-  auto failure = ::testing::AssertionFailure() << "expected one issue " << pointer << ": ..." << text
-                                               << "...; got " << issues.size() << ":";
-  for (const auto& i : issues) failure << "\n  " << i.pointer << ": " << i.message;
-  return failure;
 }
 
 json checker() { return {{"type", "checker"}, {"scale", 4}}; }

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "api/scene_loader.h"
+#include "support/loader_errors.h"
 
 using namespace specula;
 using namespace specula::api;
@@ -13,12 +14,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using test::issuesOf;
+using test::onlyIssue;
+
 const fs::path kDataDir = fs::path(SPECULA_SOURCE_DIR) / "tests/data/loader";
 
 json sceneWith(json objects) {
-  return {{"image", {{"width", 4}, {"height", 2}}},
-          {"camera", {{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}}},
-          {"objects", std::move(objects)}};
+  json doc = test::minimalScene();
+  doc["objects"] = std::move(objects);
+  return doc;
 }
 
 json mesh(json keys) {
@@ -35,26 +39,6 @@ LoadOptions dataOptions() {
   LoadOptions o;
   o.assetRoot = kDataDir;
   return o;
-}
-
-std::vector<SceneIssue> issuesOf(const json& doc, const LoadOptions& options = {}) {
-  try {
-    parseScene(doc, options);
-  } catch (const SceneError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-::testing::AssertionResult onlyIssue(const json& doc, const std::string& pointer, const std::string& text,
-                                     const LoadOptions& options = {}) {
-  const auto issues = issuesOf(doc, options);
-  if (issues.size() == 1 && issues[0].pointer == pointer && issues[0].message.find(text) != std::string::npos)
-    return ::testing::AssertionSuccess();
-  auto failure = ::testing::AssertionFailure() << "expected one issue " << pointer << ": ..." << text
-                                               << "...; got " << issues.size() << ":";
-  for (const auto& i : issues) failure << "\n  " << i.pointer << ": " << i.message;
-  return failure;
 }
 
 const TriangleMesh& meshOf(const SceneDesc& s, size_t i) { return std::get<MeshDesc>(s.objects.at(i).shape).mesh; }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "api/scene_loader.h"
+#include "support/loader_errors.h"
 
 using namespace specula;
 using namespace specula::api;
@@ -9,36 +10,20 @@ using json = nlohmann::json;
 
 namespace {
 
+using test::issuesOf;
+using test::onlyIssue;
+
 json sceneWith(json objects, json lights = json::array()) {
-  return {{"image", {{"width", 4}, {"height", 2}}},
-          {"camera", {{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}}},
-          {"objects", std::move(objects)},
-          {"lights", std::move(lights)}};
+  json doc = test::minimalScene();
+  doc["objects"] = std::move(objects);
+  doc["lights"] = std::move(lights);
+  return doc;
 }
 
 json object(const char* type, json keys) {
   keys["type"] = type;
   keys["material"] = json::object();
   return keys;
-}
-
-std::vector<SceneIssue> issuesOf(const json& doc) {
-  try {
-    parseScene(doc, {});
-  } catch (const SceneError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-::testing::AssertionResult onlyIssue(const json& doc, const std::string& pointer, const std::string& text) {
-  const auto issues = issuesOf(doc);
-  if (issues.size() == 1 && issues[0].pointer == pointer && issues[0].message.find(text) != std::string::npos)
-    return ::testing::AssertionSuccess();
-  auto failure = ::testing::AssertionFailure() << "expected one issue " << pointer << ": ..." << text
-                                               << "...; got " << issues.size() << ":";
-  for (const auto& i : issues) failure << "\n  " << i.pointer << ": " << i.message;
-  return failure;
 }
 
 ::testing::AssertionResult objectIssue(json obj, const std::string& pointer, const std::string& text) {

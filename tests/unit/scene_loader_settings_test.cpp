@@ -1,10 +1,11 @@
-// Top level, "image", "render" and "camera": every default of shared/scene-format.md, and every rule.
+// Top level, "image", "render" and "camera": every default of docs/scene-format.md, and every rule.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "api/scene_loader.h"
+#include "support/loader_errors.h"
 
 using namespace specula;
 using namespace specula::api;
@@ -12,32 +13,8 @@ using json = nlohmann::json;
 
 namespace {
 
-json minimalScene() {
-  return {{"image", {{"width", 4}, {"height", 2}}},
-          {"camera", {{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}}},
-          {"objects", json::array()}};
-}
-
-std::vector<SceneIssue> issuesOf(const json& doc, const LoadOptions& options = {}) {
-  try {
-    parseScene(doc, options);
-  } catch (const SceneError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-// Exactly one issue, at `pointer`, whose message contains `text`.
-::testing::AssertionResult onlyIssue(const json& doc, const std::string& pointer, const std::string& text,
-                                     const LoadOptions& options = {}) {
-  const auto issues = issuesOf(doc, options);
-  if (issues.size() == 1 && issues[0].pointer == pointer && issues[0].message.find(text) != std::string::npos)
-    return ::testing::AssertionSuccess();
-  auto failure = ::testing::AssertionFailure() << "expected one issue " << pointer << ": ..." << text
-                                               << "...; got " << issues.size() << ":";
-  for (const auto& i : issues) failure << "\n  " << i.pointer << ": " << i.message;
-  return failure;
-}
+using test::minimalScene;
+using test::onlyIssue;
 
 json with(json doc, const json::json_pointer& at, json value) {
   doc[at] = std::move(value);

@@ -8,6 +8,7 @@
 #include "api/base64.h"
 #include "api/scene_loader.h"
 #include "core/image/image_io.h"
+#include "support/loader_errors.h"
 
 using namespace specula;
 using namespace specula::api;
@@ -15,6 +16,8 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
+
+using test::onlyIssue;
 
 // A fresh asset root with a 2x2 PNG of uniform linear 0.5 at tex/grey.png, removed afterwards.
 struct AssetDir {
@@ -41,37 +44,15 @@ struct AssetDir {
 };
 
 json sceneWith(json textures, json materials) {
-  json doc = {{"image", {{"width", 4}, {"height", 2}}},
-              {"camera", {{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}}},
-              {"textures", std::move(textures)},
-              {"materials", materials},
-              {"objects", json::array()}};
+  json doc = test::minimalScene();
+  doc["textures"] = std::move(textures);
+  doc["materials"] = materials;
   for (const auto& item : materials.items())
     doc["objects"].push_back({{"type", "sphere"}, {"center", {0, 0, 0}}, {"radius", 1}, {"material", item.key()}});
   return doc;
 }
 
 json colorUse(const char* texture) { return {{"m", {{"color", texture}}}}; }
-
-std::vector<SceneIssue> issuesOf(const json& doc, const LoadOptions& options) {
-  try {
-    parseScene(doc, options);
-  } catch (const SceneError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-::testing::AssertionResult onlyIssue(const json& doc, const std::string& pointer, const std::string& text,
-                                     const LoadOptions& options = {}) {
-  const auto issues = issuesOf(doc, options);
-  if (issues.size() == 1 && issues[0].pointer == pointer && issues[0].message.find(text) != std::string::npos)
-    return ::testing::AssertionSuccess();
-  auto failure = ::testing::AssertionFailure() << "expected one issue " << pointer << ": ..." << text
-                                               << "...; got " << issues.size() << ":";
-  for (const auto& i : issues) failure << "\n  " << i.pointer << ": " << i.message;
-  return failure;
-}
 
 // The 8-bit sRGB code PNG encoding gives linear 0.5, as the decoder returns it.
 float encodedHalf() { return std::round(linearToSrgb(0.5f) * 255.0f) / 255.0f; }
@@ -215,4 +196,32 @@ TEST(SceneLoaderTextures, PixelBudgetAndValidationOnlyLoads) {
                         "file not found", o));
   EXPECT_TRUE(onlyIssue(sceneWith({{"t", {{"type", "image"}, {"data", "data:image/png;base64,@@@@"}}}}, colorUse("t")),
                         "/textures/t/data", "invalid base64", o));
+}
+
+// LoadOptions::readAsset replaces the asset root: the loader asks it for each file by the name the
+// scene wrote (the cluster serves a job's files from its database so), its message becomes the
+// issue at the file's pointer, and the size limit still holds.
+TEST(SceneLoaderTextures, AFileReaderServesTheFilesByName) {
+  AssetDir dir("reader");
+  std::vector<std::string> asked;
+  LoadOptions o;  // no asset root at all
+  o.readAsset = [&](const std::string& name, long long) -> std::variant<std::vector<unsigned char>, std::string> {
+    asked.push_back(name);
+    if (name == "tex/grey.png") return dir.png;
+    return "\"" + name + "\" was not stored with the job";
+  };
+  const json ok = sceneWith({{"grey", {{"type", "image"}, {"file", "tex/grey.png"}}}}, colorUse("grey"));
+  const SceneDesc s = parseScene(ok, o);
+  ASSERT_EQ(s.textures.size(), 1u);
+  EXPECT_NEAR(s.textures[0].eval(Vec2(0.5f, 0.5f)).x, srgbToLinear(encodedHalf()), 1e-4f);
+  EXPECT_EQ(asked, std::vector<std::string>{"tex/grey.png"});
+  EXPECT_TRUE(onlyIssue(sceneWith({{"g", {{"type", "image"}, {"file", "tex/other.png"}}}}, colorUse("g")),
+                        "/textures/g/file", "\"tex/other.png\" was not stored with the job", o));
+  o.limits.maxAssetFileBytes = 10;
+  EXPECT_TRUE(onlyIssue(ok, "/textures/grey/file", "over the limit of 10", o));
+  o.loadAssets = false;  // validation asks the reader too
+  asked.clear();
+  EXPECT_TRUE(onlyIssue(sceneWith({{"g", {{"type", "image"}, {"file", "tex/other.png"}}}}, colorUse("g")),
+                        "/textures/g/file", "was not stored", o));
+  EXPECT_EQ(asked, std::vector<std::string>{"tex/other.png"});
 }

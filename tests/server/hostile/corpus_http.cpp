@@ -51,7 +51,7 @@ std::vector<HostileCase> httpCases() {
   c.push_back(contentType("JsonLookalike", "/v1/validate", "application/jsonp"));
   c.push_back(contentType("JsonSuffix", "/v1/jobs", "application/vnd.api+json"));
   c.push_back(contentType("ImagePng", "/v1/render", "image/png"));
-  c.push_back(contentType("GarbageType", "/v1/validate", "\x01\x02 not/a type"));
+  c.push_back(contentType("GarbageType", "/v1/validate", "not/a type;;="));
 
   c.push_back(request("PutJobs", kR, "PUT", "/v1/jobs", 405, "method-not-allowed"));
   c.push_back(request("PatchRender", kR, "PATCH", "/v1/render", 405, "method-not-allowed"));

@@ -42,7 +42,9 @@ std::vector<HostileCase> rawCases() {
   c.push_back(raw("BareLineFeeds", "GET /healthz HTTP/1.1\nConnection: close\n\n", 400, "invalid-parameter"));
   c.push_back(raw("UriOf20kChars", "GET /" + std::string(20'000, 'a') + " HTTP/1.1\r\n" + close + "\r\n", 414, "uri-too-long"));
   c.push_back(raw("HeaderOf20kChars", "GET /healthz HTTP/1.1\r\nX-Big: " + std::string(20'000, 'a') + "\r\n" + close + "\r\n",
-                  400, "invalid-parameter"));
+                  431, "headers-too-large"));
+  c.push_back(raw("ControlCharsInAValue", "GET /healthz HTTP/1.1\r\nX-Odd: \x01\x02\r\n" + close + "\r\n", 400,
+                  "invalid-parameter"));
   {
     std::string many = "GET /healthz HTTP/1.1\r\n";
     for (int i = 0; i < 10'000; ++i) many += "X-H" + std::to_string(i) + ": v\r\n";
@@ -52,7 +54,7 @@ std::vector<HostileCase> rawCases() {
                   "invalid-parameter"));
   c.push_back(raw("ChunkSizeOverflow", post("Transfer-Encoding: chunked\r\n", "FFFFFFFFFFFFFFFFFF\r\nabc\r\n0\r\n\r\n"), 400,
                   "invalid-parameter"));
-  // httplib 0.11 ends a chunked body at a missing CRLF instead of failing; what it read is no JSON.
+  // httplib ends a chunked body at a missing CRLF instead of failing; what it read is no JSON.
   c.push_back(raw("ChunkWithoutCrlf", post("Transfer-Encoding: chunked\r\n", "5\r\nabcdeXX0\r\n\r\n"), 400, ""));
   c.push_back(raw("ContentLengthNegative", post("Content-Length: -5\r\n", scene), 400, "invalid-parameter", kAtOnce));
   c.push_back(raw("ContentLengthNotANumber", post("Content-Length: abc\r\n", scene), 400, "invalid-parameter", kAtOnce));

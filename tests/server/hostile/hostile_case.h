@@ -25,7 +25,7 @@ inline constexpr const char* kReusedKey = "hostile-reused-key";
 
 struct HostileCase {
   std::string name;      // [A-Za-z0-9_], the gtest parameter name
-  std::string category;  // for the tally in the README
+  std::string category;  // for the tally in docs/reliability.md, "Hostile input"
   // An HTTP request sent with httplib's client ...
   std::string method = "POST";
   std::string path = "/v1/validate";  // "{job}" is replaced by CaseContext::jobId

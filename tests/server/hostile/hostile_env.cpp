@@ -56,13 +56,9 @@ std::string headerValue(const std::string& headers, const std::string& name) {
 RawReply rawRequest(int port, const std::string& bytes, milliseconds limit) {
   RawReply reply;
   const auto start = Clock::now();
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(uint16_t(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const int fd = connectLoopback(port);
   std::string data;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
+  if (fd >= 0) {
     // The server may answer (and close) before it read everything: a failed send is no error.
     size_t sent = 0;
     while (sent < bytes.size()) {
@@ -86,7 +82,7 @@ RawReply rawRequest(int port, const std::string& bytes, milliseconds limit) {
       if (end != std::string::npos && data.size() >= end) break;
     }
   }
-  ::close(fd);
+  if (fd >= 0) ::close(fd);
   reply.elapsed = std::chrono::duration_cast<milliseconds>(Clock::now() - start);
   const size_t head = data.find("\r\n\r\n");
   if (data.rfind("HTTP/1.", 0) == 0 && head != std::string::npos) {

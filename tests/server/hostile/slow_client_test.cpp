@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "server/api_helpers.h"
 #include "server/hostile/hostile_env.h"
 
 namespace specula::test::hostile {
@@ -18,19 +19,6 @@ using std::chrono::milliseconds;
 
 constexpr milliseconds kReadTimeout{5000};  // httplib's, which the server keeps
 constexpr milliseconds kSlack{4000};  // + httplib's 2 s keep-alive wait after a 400, + load
-
-int connectTo(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(uint16_t(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
 
 void sendAll(int fd, const std::string& bytes) {
   ASSERT_EQ(::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL), ssize_t(bytes.size()));
@@ -81,7 +69,7 @@ std::string postHead(const std::string& path, size_t contentLength) {
 }
 
 TEST(SlowClients, StalledRequestLineIsDroppedAfterTheReadTimeout) {
-  const int fd = connectTo(HostileEnvironment::get().server().port());
+  const int fd = connectLoopback(HostileEnvironment::get().server().port());
   ASSERT_GE(fd, 0);
   const auto start = Clock::now();
   sendAll(fd, "GET /hea");
@@ -94,7 +82,7 @@ TEST(SlowClients, StalledRequestLineIsDroppedAfterTheReadTimeout) {
 }
 
 TEST(SlowClients, StalledHeadersSentByteByByteAreDropped) {
-  const int fd = connectTo(HostileEnvironment::get().server().port());
+  const int fd = connectLoopback(HostileEnvironment::get().server().port());
   ASSERT_GE(fd, 0);
   const std::string head = "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Slow: ";
   for (char ch : head) {
@@ -110,7 +98,7 @@ TEST(SlowClients, StalledHeadersSentByteByByteAreDropped) {
 }
 
 TEST(SlowClients, StalledBodyIsAnswered400OrDroppedAndQueuesNothing) {
-  const int fd = connectTo(HostileEnvironment::get().server().port());
+  const int fd = connectLoopback(HostileEnvironment::get().server().port());
   ASSERT_GE(fd, 0);
   const std::string body = validScene().dump();
   const auto start = Clock::now();
@@ -128,7 +116,7 @@ TEST(SlowClients, StalledBodyIsAnswered400OrDroppedAndQueuesNothing) {
 }
 
 TEST(SlowClients, TruncatedBodyThenCloseQueuesNothing) {
-  const int fd = connectTo(HostileEnvironment::get().server().port());
+  const int fd = connectLoopback(HostileEnvironment::get().server().port());
   ASSERT_GE(fd, 0);
   const std::string body = validScene().dump();
   const auto start = Clock::now();
@@ -144,7 +132,7 @@ TEST(SlowClients, TruncatedBodyThenCloseQueuesNothing) {
 }
 
 TEST(SlowClients, RequestHiddenInAGetBodyIsNeverServed) {
-  const int fd = connectTo(HostileEnvironment::get().server().port());
+  const int fd = connectLoopback(HostileEnvironment::get().server().port());
   ASSERT_GE(fd, 0);
   const std::string inner = "DELETE /v1/jobs/" + HostileEnvironment::get().context().jobId +
                             " HTTP/1.1\r\nAuthorization: Bearer " + kToken + "\r\n\r\n";
@@ -167,7 +155,7 @@ TEST(SlowClients, SixteenStalledConnectionsAtOnceDoNotStarveOthers) {
   std::vector<int> fds;
   const auto start = Clock::now();
   for (int i = 0; i < 16; ++i) {
-    const int fd = connectTo(port);
+    const int fd = connectLoopback(port);
     ASSERT_GE(fd, 0);
     sendAll(fd, i % 2 ? std::string("POST /v1/jobs HTTP/1.1\r\nContent-Le") : postHead("/v1/jobs", 5000) + "{");
     fds.push_back(fd);

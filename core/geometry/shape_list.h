@@ -1,0 +1,43 @@
+#pragma once
+// The closed set of primitive types, listed once.
+//
+// Analytic shapes are Embree user geometry: one Embree geometry per type holds every primitive of
+// that type (core/embree/geometry_set.h makes one group per entry of AnalyticShapes, and
+// core/embree/embree_scene.cpp one dispatch record per group). Each type provides:
+//   using Desc = ...;                   the scene format's description of it (what api/ fills)
+//   explicit Shape(const Desc&);
+//   Bounds3 bounds() const;
+//   bool intersect(const Ray&, float tmin, float tmax, float& tHit) const;
+//   SurfaceHit surface(const Ray&, float tHit) const;
+// Triangle meshes are Embree's own triangles, one geometry per mesh (MeshDesc).
+//
+// A new analytic primitive is its own header and source, one entry below, and its parser in
+// api/parse_objects.cpp (plus the scene format's documentation and schema).
+#include <variant>
+
+#include "core/geometry/ellipsoid.h"
+#include "core/geometry/plane.h"
+#include "core/geometry/rectangle.h"
+#include "core/geometry/sphere.h"
+#include "core/geometry/triangle_mesh.h"
+#include "core/math/type_list.h"
+
+namespace specula {
+
+using AnalyticShapes = TypeList<Sphere, Ellipsoid, Plane, Rectangle>;
+
+struct MeshDesc { TriangleMesh mesh; };  // already transformed into world space
+
+namespace detail {
+template <class... Shapes>
+using DescVariant = std::variant<typename Shapes::Desc..., MeshDesc>;
+}  // namespace detail
+
+// An object's shape in a SceneDesc: the Desc of one analytic type, or a mesh.
+using ShapeDesc = AnalyticShapes::apply<detail::DescVariant>;
+
+// The analytic type whose Desc is `Desc`.
+template <class Desc>
+using ShapeOf = TypeWithDesc<AnalyticShapes, Desc>;
+
+}  // namespace specula
