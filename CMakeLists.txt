@@ -60,6 +60,16 @@ find_package(TBB REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
+
+# Precompiled headers for the heavy third-party headers that most of our files include (JSON,
+# GoogleTest, httplib): parsing them was a third of a build's CPU time, paid by every build of
+# .ci/run (normal, ASan, TSan, the image's builder). -DSPECULA_PCH=OFF builds without them.
+option(SPECULA_PCH "Precompile the common third-party headers" ON)
+function(specula_precompile target)
+  if(SPECULA_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 # cpp-httplib 0.18 from Debian trixie's source package with Debian's patches, split into a header
 # and its implementation (scripts/fetch-httplib.sh), compiled once here: bookworm's 0.11 reads
 # request heads and chunked bodies without bound.

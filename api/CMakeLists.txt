@@ -3,3 +3,4 @@ file(GLOB SPECULA_API_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(specula_api STATIC ${SPECULA_API_SOURCES})
 target_include_directories(specula_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(specula_api PUBLIC specula_core nlohmann_json::nlohmann_json)
+specula_precompile(specula_api <nlohmann/json.hpp>)

@@ -9,7 +9,7 @@
 #      tarballs, imported as docker.io/library/debian:bookworm and :bookworm-slim, the names that the
 #      Dockerfile's `FROM debian:bookworm[-slim]` resolve to, so the build never pulls
 #   4. podman build --pull=never --network host from a snapshot of the work tree (the builder stage
-#      runs the unit and accuracy tests)
+#      runs the accuracy tests; BUILDER_TESTS="unit|accuracy" for both)
 #   5. the image's config (user, port, volume, entrypoint, healthcheck, env)
 #   6. the runtime stage's contents, through `podman image mount` (no `podman run`), seen read-only
 #      with tmpfs where a container has writable space: the binary's libraries all resolve, no
@@ -267,8 +267,15 @@ import_base "$TAR_FULL" "$BASE_FULL"
 import_base "$TAR_SLIM" "$BASE_SLIM"
 
 # --------------------------------------------------------------------------------------------------
-step "4/8 podman build $IMAGE (builder stage builds and runs the unit and accuracy tests)"
+step "4/8 podman build $IMAGE (builder stage builds and runs the ${BUILDER_TESTS:-accuracy} tests)"
 build_args=(--pull=never --network host --format docker --build-arg "JOBS=$JOBS" -f docker/Dockerfile)
+# The accuracy tests (known answers) prove the binary built in the image renders right; the unit
+# tests ran on the same sources before this (scripts/test.sh), and building them again in the image
+# would cost minutes of .ci/run. BUILDER_TESTS="unit|accuracy" is the Dockerfile's own default.
+builder_tests=${BUILDER_TESTS:-accuracy}
+builder_targets="specula"
+for label in ${builder_tests//|/ }; do builder_targets+=" ${label}_tests"; done
+build_args+=(--build-arg "BUILD_TARGETS=$builder_targets" --build-arg "TEST_LABELS=$builder_tests")
 build_args+=(--isolation "${ISOLATION:-chroot}")
 no_cache=(); [ "${NO_CACHE:-0}" != 1 ] || no_cache=(--no-cache)
 # Build from a snapshot of the work tree taken now (without what .dockerignore leaves out anyway),

@@ -7,6 +7,7 @@ add_executable(specula ${SPECULA_SERVER_SOURCES})
 # libcrypto (OpenSSL, already loaded by httplib): SHA-256 of request bodies (server/body_digest.h).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(specula PRIVATE specula_api specula::httplib OpenSSL::Crypto specula_cluster_db)
+specula_precompile(specula <nlohmann/json.hpp> <httplib.h>)
 add_subdirectory(cluster/db)
 
 # api/openapi.yaml is the single description of the HTTP API; the server serves it at

@@ -1,5 +1,24 @@
 include(GoogleTest)
 
+# How ctest runs a test program: by default one ctest per gtest case (gtest_discover_tests), so a
+# failure names its case. The sanitizer builds set SPECULA_TEST_SHARDS=N: N ctests per program, each
+# running a 1/N shard of its cases in one process (gtest's own sharding). Under ASan a process start
+# (loading Embree, TBB and OpenImageIO with the slow unwinder) costs about 1.5 s, and there are 370
+# cases; N shards keep ctest's parallelism.
+set(SPECULA_TEST_SHARDS 0 CACHE STRING "0: one ctest per gtest case; N: N shard ctests per test program")
+function(specula_register_gtests name label)
+  if(SPECULA_TEST_SHARDS GREATER 0)
+    math(EXPR last "${SPECULA_TEST_SHARDS} - 1")
+    foreach(shard RANGE ${last})
+      add_test(NAME ${name}_shard${shard} COMMAND ${CMAKE_COMMAND} -E env GTEST_TOTAL_SHARDS=${SPECULA_TEST_SHARDS}
+               GTEST_SHARD_INDEX=${shard} $<TARGET_FILE:${name}> --gtest_brief=1)
+      set_tests_properties(${name}_shard${shard} PROPERTIES LABELS ${label})
+    endforeach()
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  endif()
+endfunction()
+
 # One executable per test folder; every *.cpp in the folder is part of it.
 function(specula_test_folder name folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -10,7 +29,8 @@ function(specula_test_folder name folder)
     target_compile_definitions(${name} PRIVATE
       SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       SPECULA_BINARY="$<TARGET_FILE:specula>")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+    specula_precompile(${name} <gtest/gtest.h> <nlohmann/json.hpp>)
+    specula_register_gtests(${name} ${folder})
   endif()
 endfunction()
 
@@ -37,8 +57,20 @@ endif()
 specula_test_folder(server_tests server)
 # End to end: a real `specula serve` on loopback, talked to with httplib's client.
 target_link_libraries(server_tests PRIVATE specula::httplib)
+specula_precompile(server_tests <httplib.h>)
 add_dependencies(server_tests specula)
 add_subdirectory(bench)
+
+# The TSan build's threaded unit and accuracy tests (scripts/sanitize.sh tsan) as one small program:
+# the film and the tile scheduler on several threads, without building every unit and accuracy test
+# under TSan. Only in that build; elsewhere these files run as part of unit_tests and accuracy_tests.
+if(SPECULA_SANITIZE STREQUAL "thread")
+  add_executable(threading_tests unit/film_test.cpp unit/render_threads_test.cpp
+                 accuracy/renderer_control_test.cpp accuracy/determinism_test.cpp)
+  target_link_libraries(threading_tests PRIVATE specula_api GTest::gtest GTest::gtest_main)
+  target_include_directories(threading_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  specula_register_gtests(threading_tests threading)
+endif()
 
 # The PostgreSQL layer of cluster mode (tests/cluster/, server/cluster/; docs/cluster.md). The
 # suites named *DbTest each start a throwaway PostgreSQL (tests/support/temp_postgres.h) once for
@@ -47,6 +79,7 @@ add_subdirectory(bench)
 file(GLOB cluster_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cluster/*.cpp)
 add_executable(cluster_tests ${cluster_sources} support/temp_postgres.cpp)
 target_link_libraries(cluster_tests PRIVATE specula_cluster_db GTest::gtest GTest::gtest_main)
+specula_precompile(cluster_tests <gtest/gtest.h>)
 target_include_directories(cluster_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(cluster_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*DbTest.*" PROPERTIES LABELS cluster)
 add_test(NAME cluster_postgres COMMAND cluster_tests --gtest_filter=*DbTest.*)
@@ -62,6 +95,7 @@ add_executable(cluster_replica_tests ${cluster_replica_sources} cluster/postgres
 target_link_libraries(cluster_replica_tests PRIVATE specula_api specula_cluster_db specula::httplib GTest::gtest
                       GTest::gtest_main)
 target_include_directories(cluster_replica_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+specula_precompile(cluster_replica_tests <gtest/gtest.h> <nlohmann/json.hpp> <httplib.h>)
 target_compile_definitions(cluster_replica_tests PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            SPECULA_BINARY="$<TARGET_FILE:specula>")
 add_dependencies(cluster_replica_tests specula)
@@ -73,6 +107,7 @@ function(specula_server_test_program name folder test)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/${folder}/*.cpp)
   add_executable(${name} ${sources} server/server_process.cpp server/api_helpers.cpp)
   target_link_libraries(${name} PRIVATE specula_api specula::httplib GTest::gtest GTest::gtest_main)
+  specula_precompile(${name} <gtest/gtest.h> <nlohmann/json.hpp> <httplib.h>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -196,10 +196,20 @@ void limitFileSize(pid_t pid, rlim_t bytes) {
 TEST(ServerFaults, WritesThatFailGiveClearErrorsAndTheServerKeepsServing) {
   const TempDir data("efbig");
   const fs::path jobsDir = data.path() / "jobs";
-  // The big image's PNG is over 24 KiB (noisy soft shadows); status records, the small image and
-  // the log (the same limit applies to it) stay under.
-  constexpr rlim_t kLimit = 24 << 10;
-  const std::string big = heavyScene(512, 512, 1), small = backgroundScene(8, 8, 0.25);
+  // The big image's PNG is about 180 KiB (noisy soft shadows); status records, the small image and
+  // the log (the same limit applies to it: every status poll adds an access line of ~600 bytes, so
+  // this test polls slowly, whatever the build's speed) stay under.
+  constexpr rlim_t kLimit = 96 << 10;
+  const std::string big = heavyScene(1024, 1024, 1), small = backgroundScene(8, 8, 0.25);
+  const auto waitSlowly = [](httplib::Client& c, const std::string& id) {
+    json s;
+    for (const auto end = Clock::now() + seconds(120); Clock::now() < end;) {
+      s = getStatus(c, id);
+      if (isFinished(s)) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
+    return s;
+  };
   std::string unsaved, saved, savedImage;
   {
     ServerProcess server({{}, {}, data.path()});
@@ -207,7 +217,7 @@ TEST(ServerFaults, WritesThatFailGiveClearErrorsAndTheServerKeepsServing) {
     limitFileSize(server.pid(), kLimit);
 
     unsaved = postJob(*c, big)["id"];
-    const json s = waitFor(*c, unsaved, isFinished);
+    const json s = waitSlowly(*c, unsaved);
     EXPECT_EQ(s["state"], "succeeded") << s.dump();
     ASSERT_TRUE(s.contains("storage_error")) << s.dump();
     EXPECT_NE(s["storage_error"].get<std::string>().find("File too large"), std::string::npos) << s.dump();
@@ -218,7 +228,8 @@ TEST(ServerFaults, WritesThatFailGiveClearErrorsAndTheServerKeepsServing) {
     EXPECT_EQ(metric(*c, "specula_storage_errors_total"), 1);
 
     saved = postJob(*c, small)["id"];
-    const json t = waitForState(*c, saved, "succeeded");
+    const json t = waitSlowly(*c, saved);
+    EXPECT_EQ(t["state"], "succeeded") << t.dump();
     EXPECT_FALSE(t.contains("storage_error")) << t.dump();
     savedImage = c->Get("/v1/jobs/" + saved + "/image")->body;
     EXPECT_TRUE(fs::exists(jobsDir / (saved + ".png")));
