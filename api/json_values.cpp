@@ -152,6 +152,22 @@ std::optional<Vec3> readVec3(const JsonNode& node) {
   return ok ? std::optional<Vec3>(out) : std::nullopt;
 }
 
+std::optional<DVec3> readDVec3(const JsonNode& node) {
+  const auto& v = node.value();
+  if (!v.is_array() || v.size() != 3) {
+    node.expected("an array of 3 numbers");
+    return std::nullopt;
+  }
+  DVec3 out;
+  bool ok = true;
+  double* slots[3] = {&out.x, &out.y, &out.z};
+  for (int i = 0; i < 3; ++i) {
+    if (auto d = readNumber(node.element(size_t(i)))) *slots[i] = *d;
+    else ok = false;
+  }
+  return ok ? std::optional<DVec3>(out) : std::nullopt;
+}
+
 std::optional<Vec3> readNonzeroVec3(const JsonNode& node) {
   auto v = readVec3(node);
   if (v && v->x == 0 && v->y == 0 && v->z == 0) {

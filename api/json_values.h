@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "api/json_reader.h"
+#include "core/math/dvec.h"
 #include "core/math/vec.h"
 
 namespace specula::api {
@@ -40,6 +41,7 @@ std::optional<bool> readBool(const JsonNode& node);
 
 std::optional<Vec3> readVec3(const JsonNode& node);         // exactly 3 finite numbers
 std::optional<Vec3> readNonzeroVec3(const JsonNode& node);  // ... not all zero
+std::optional<DVec3> readDVec3(const JsonNode& node);       // exactly 3 finite numbers, kept in double
 std::optional<Vec2> readVec2(const JsonNode& node);         // exactly 2 finite numbers
 // [r, g, b] of finite numbers >= 0, or one number x meaning [x, x, x].
 std::optional<Color> readColor(const JsonNode& node);

@@ -6,6 +6,7 @@
 
 #include "api/json_reader.h"
 #include "api/scene_loader.h"
+#include "core/math/dvec.h"
 
 namespace specula::api {
 
@@ -40,6 +41,10 @@ struct LoadContext {
   SceneDesc scene;
   std::map<std::string, TextureSpec> textures;
   std::map<std::string, MaterialSpec> materials;
+  // The camera position as written, in double. Every position of the scene is stored relative to
+  // it (readPoint in api/shape_checks.h): the SceneDesc's camera sits at the origin, so the single
+  // precision the renderer works in is spent on what the camera sees (docs/numerics.md).
+  DVec3 origin;
   long long triangles = 0;      // over all meshes so far
   long long texturePixels = 0;  // over all decoded images so far
 };

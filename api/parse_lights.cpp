@@ -8,16 +8,17 @@
 namespace specula::api {
 namespace {
 
-using LightParser = std::optional<LightDesc> (*)(ObjectReader&);
+// Positions come back relative to `origin`, the camera position (readPoint).
+using LightParser = std::optional<LightDesc> (*)(ObjectReader&, DVec3 origin);
 
 // Power keys (intensity, irradiance, radiance) are required: the contract lists no default, and a
 // light whose power was forgotten (or misspelt) is a mistake better reported than rendered black
 // or white.
-std::optional<LightDesc> parsePoint(ObjectReader& r) {
+std::optional<LightDesc> parsePoint(ObjectReader& r, DVec3 origin) {
   PointLightDesc l;
   std::optional<Vec3> position;
   std::optional<Color> intensity;
-  if (auto n = r.require("position")) position = readVec3(*n);
+  if (auto n = r.require("position")) position = readPoint(*n, origin);
   if (auto n = r.require("intensity")) intensity = readColor(*n);
   if (!position || !intensity) return std::nullopt;
   l.position = *position;
@@ -25,7 +26,7 @@ std::optional<LightDesc> parsePoint(ObjectReader& r) {
   return LightDesc(l);
 }
 
-std::optional<LightDesc> parseDirectional(ObjectReader& r) {
+std::optional<LightDesc> parseDirectional(ObjectReader& r, DVec3) {
   DirectionalLightDesc l;
   std::optional<Vec3> direction;
   std::optional<Color> irradiance;
@@ -37,9 +38,9 @@ std::optional<LightDesc> parseDirectional(ObjectReader& r) {
   return LightDesc(l);
 }
 
-std::optional<LightDesc> parseArea(ObjectReader& r) {
+std::optional<LightDesc> parseArea(ObjectReader& r, DVec3 origin) {
   AreaLightDesc l;
-  bool ok = readParallelogram(r, l.corner, l.edgeU, l.edgeV);
+  bool ok = readParallelogram(r, origin, l.corner, l.edgeU, l.edgeV);
   if (auto n = r.require("radiance")) {
     if (auto v = readColor(*n)) l.radiance = *v;
     else ok = false;
@@ -69,7 +70,7 @@ void parseLight(LoadContext& ctx, const JsonNode& node) {
   if (!r.valid()) return;
   const LightParser parser = lookupType(r, lightFactories(), "light");
   if (!parser) return;
-  auto light = parser(r);
+  auto light = parser(r, ctx.origin);
   r.reportUnknownKeys();
   if (light) ctx.scene.lights.push_back(*light);
 }

@@ -10,6 +10,7 @@
 #include "api/asset_file.h"
 #include "api/json_values.h"
 #include "api/load_context.h"
+#include "api/shape_checks.h"
 #include "core/geometry/mesh_io.h"
 
 namespace specula::api {
@@ -46,6 +47,30 @@ bool readVec3Array(const JsonNode& node, bool nonzero, std::vector<Vec3>& out) {
     }
     const JsonNode e = node.element(i);
     auto slow = nonzero ? readNonzeroVec3(e) : readVec3(e);
+    out.push_back(slow.value_or(Vec3()));
+    ok = ok && slow.has_value();
+  }
+  return ok;
+}
+
+// An array of positions, each returned relative to `origin` as readPoint does; false after reporting.
+bool readPointArray(const JsonNode& node, DVec3 origin, std::vector<Vec3>& out) {
+  if (!node.value().is_array()) {
+    node.expected("an array of [x, y, z] triples");
+    return false;
+  }
+  bool ok = true;
+  out.reserve(node.value().size());
+  for (size_t i = 0; i < node.value().size(); ++i) {
+    const json& v = node.value()[i];
+    if (v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() && v[2].is_number()) {
+      const DVec3 rel = DVec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()) - origin;
+      if (withinFloatRange(rel)) {
+        out.push_back(rel.toFloat());
+        continue;
+      }
+    }
+    auto slow = readPoint(node.element(i), origin);
     out.push_back(slow.value_or(Vec3()));
     ok = ok && slow.has_value();
   }
@@ -153,11 +178,14 @@ bool readMeshFile(LoadContext& ctx, const JsonNode& node, TriangleMesh& mesh) {
   return checkTriangleBudget(ctx, node, mesh.indices.size());
 }
 
-bool readInlineMesh(LoadContext& ctx, ObjectReader& r, TriangleMesh& mesh) {
+// Vertices in object space when the mesh has a transform (placed by it afterwards), else in the
+// scene's space: then read as positions, relative to the camera (ctx.origin).
+bool readInlineMesh(LoadContext& ctx, ObjectReader& r, bool hasTransform, TriangleMesh& mesh) {
   bool ok = true;
   long long vertexCount = -1;
   if (auto n = r.require("vertices")) {
-    ok = readVec3Array(*n, false, mesh.positions) && ok;
+    ok = (hasTransform ? readVec3Array(*n, false, mesh.positions) : readPointArray(*n, ctx.origin, mesh.positions)) &&
+         ok;
     if (n->value().is_array()) vertexCount = (long long)n->value().size();
   } else {
     ok = false;
@@ -194,13 +222,21 @@ bool readInlineMesh(LoadContext& ctx, ObjectReader& r, TriangleMesh& mesh) {
   return ok;
 }
 
-std::optional<Affine> readTransform(const JsonNode& node) {
+// The rotation and scale, and the translation apart, in double: the mesh is placed relative to the
+// camera, so a translation of 1e12 is as exact as one of 1.
+struct MeshTransform {
+  Affine linear;    // rotate * scale, no offset
+  DVec3 translate;  // as written
+};
+
+std::optional<MeshTransform> readTransform(const JsonNode& node) {
   ObjectReader t(node);
   if (!t.valid()) return std::nullopt;
   bool ok = true;
-  Vec3 translate(0.0f), rotate(0.0f), scale(1.0f);
+  DVec3 translate;
+  Vec3 rotate(0.0f), scale(1.0f);
   if (auto n = t.get("translate")) {
-    if (auto v = readVec3(*n)) translate = *v;
+    if (auto v = readDVec3(*n)) translate = *v;
     else ok = false;
   }
   if (auto n = t.get("rotate_deg")) {
@@ -231,7 +267,7 @@ std::optional<Affine> readTransform(const JsonNode& node) {
   }
   t.reportUnknownKeys();
   if (!ok) return std::nullopt;
-  return Affine::trs(translate, rotate, scale);
+  return MeshTransform{Affine::trs(Vec3(0.0f), rotate, scale), translate};
 }
 
 }  // namespace
@@ -251,16 +287,29 @@ std::optional<MeshDesc> parseMesh(ObjectReader& r, LoadContext& ctx) {
     r.node().fail("a mesh needs \"file\" (an .obj or .ply path) or inline \"vertices\" and \"indices\"");
     ok = false;
   } else {
-    ok = readInlineMesh(ctx, r, out.mesh);
+    ok = readInlineMesh(ctx, r, r.has("transform"), out.mesh);
   }
-  std::optional<Affine> transform;
-  if (auto n = r.get("transform")) {
-    transform = readTransform(*n);
+  std::optional<MeshTransform> transform;
+  auto transformNode = r.get("transform");
+  if (transformNode) {
+    transform = readTransform(*transformNode);
     ok = ok && transform.has_value();
   }
   if (!ok) return std::nullopt;
   if (out.mesh.indices.empty()) return out;  // a file not loaded (validation only)
-  if (transform) transformMesh(out.mesh, *transform);
+  if (transform) {
+    const DVec3 shift = transform->translate - ctx.origin;
+    if (!withinFloatRange(shift)) {
+      const bool written = transformNode->value().contains("translate");
+      const JsonNode at = written ? transformNode->child("translate") : *transformNode;
+      at.fail(std::string(written ? "" : "the mesh's translation [0, 0, 0] ") + kPointRangeRule +
+              (written ? ", got " + describeJson(at.value()) : std::string()));
+      return std::nullopt;
+    }
+    transformMesh(out.mesh, transform->linear, shift);
+  } else if (fileNode) {
+    shiftMesh(out.mesh, DVec3() - ctx.origin);  // the file's vertices are in the scene's space
+  }
   const std::string problem = validateMesh(out.mesh);
   if (!problem.empty()) {
     // Inline data was checked entry by entry, so this is mostly what the transform did (overflow).

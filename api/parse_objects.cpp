@@ -12,11 +12,12 @@ using Shape = decltype(ObjectDesc::shape);
 using ShapeParser = std::optional<Shape> (*)(ObjectReader&, LoadContext&);
 
 // Shape keys have no defaults in the contract, so every one it lists as non-optional is required.
-std::optional<Shape> parseSphere(ObjectReader& r, LoadContext&) {
+// Positions are read relative to the camera (readPoint, ctx.origin).
+std::optional<Shape> parseSphere(ObjectReader& r, LoadContext& ctx) {
   SphereDesc s;
   std::optional<Vec3> center;
   std::optional<float> radius;
-  if (auto n = r.require("center")) center = readVec3(*n);
+  if (auto n = r.require("center")) center = readPoint(*n, ctx.origin);
   if (auto n = r.require("radius")) radius = readFloat(*n, NumberRule::positive());
   if (!center || !radius) return std::nullopt;
   s.center = *center;
@@ -24,10 +25,10 @@ std::optional<Shape> parseSphere(ObjectReader& r, LoadContext&) {
   return Shape(s);
 }
 
-std::optional<Shape> parseEllipsoid(ObjectReader& r, LoadContext&) {
+std::optional<Shape> parseEllipsoid(ObjectReader& r, LoadContext& ctx) {
   EllipsoidDesc e;
   std::optional<Vec3> center;
-  if (auto n = r.require("center")) center = readVec3(*n);
+  if (auto n = r.require("center")) center = readPoint(*n, ctx.origin);
   auto axesNode = r.require("axes");
   if (!axesNode) return std::nullopt;
   const auto& axes = axesNode->value();
@@ -55,10 +56,10 @@ std::optional<Shape> parseEllipsoid(ObjectReader& r, LoadContext&) {
   return Shape(e);
 }
 
-std::optional<Shape> parsePlane(ObjectReader& r, LoadContext&) {
+std::optional<Shape> parsePlane(ObjectReader& r, LoadContext& ctx) {
   PlaneDesc p;
   std::optional<Vec3> point, normal;
-  if (auto n = r.require("point")) point = readVec3(*n);
+  if (auto n = r.require("point")) point = readPoint(*n, ctx.origin);
   if (auto n = r.require("normal")) normal = readNonzeroVec3(*n);
   bool ok = point && normal;
   if (auto n = r.get("u_axis")) {
@@ -82,9 +83,9 @@ std::optional<Shape> parsePlane(ObjectReader& r, LoadContext&) {
   return Shape(p);
 }
 
-std::optional<Shape> parseRectangle(ObjectReader& r, LoadContext&) {
+std::optional<Shape> parseRectangle(ObjectReader& r, LoadContext& ctx) {
   RectangleDesc d;
-  if (!readParallelogram(r, d.corner, d.edgeU, d.edgeV)) return std::nullopt;
+  if (!readParallelogram(r, ctx.origin, d.corner, d.edgeU, d.edgeV)) return std::nullopt;
   return Shape(d);
 }
 

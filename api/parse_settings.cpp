@@ -76,25 +76,24 @@ void parseCamera(LoadContext& ctx, const JsonNode& node) {
   ObjectReader r(node);
   if (!r.valid()) return;
   CameraDesc& camera = ctx.scene.camera;
-  std::optional<Vec3> position, lookAt, up = camera.up;
+  // The camera may be anywhere (any finite position): the scene is stored relative to it, in
+  // double until that subtraction (ctx.origin), so only distances from the camera are limited.
+  std::optional<DVec3> position, lookAt;
+  std::optional<Vec3> up = camera.up;
   auto positionNode = r.require("position");
-  if (positionNode) position = readVec3(*positionNode);
+  if (positionNode) position = readDVec3(*positionNode);
   auto lookAtNode = r.require("look_at");
-  if (lookAtNode) lookAt = readVec3(*lookAtNode);
+  if (lookAtNode) lookAt = readDVec3(*lookAtNode);
   auto upNode = r.get("up");
   if (upNode) up = readNonzeroVec3(*upNode);
-  if (position && !(std::fabs(position->x) <= kMaxRayCoordinate && std::fabs(position->y) <= kMaxRayCoordinate &&
-                    std::fabs(position->z) <= kMaxRayCoordinate)) {
-    // Every camera ray starts here, and Embree traces no ray whose origin is beyond FLT_LARGE.
-    positionNode->fail("must be within +-1.8e18 on every axis (the range rays can be traced in), got " +
-                       describeJson(positionNode->value()));
-    position.reset();
-  }
-  // The camera forms its view direction in float: the difference must be representable and
-  // normalisable there (a look_at 1e-30 from the position is "different" but gives 0/0).
-  const Vec3 view = (position && lookAt) ? *lookAt - *position : Vec3(0.0f);
-  const float view2 = lengthSquared(view);
+  if (position) ctx.origin = *position;
+  // The camera forms its view direction in float: the difference (taken in double) must be
+  // representable and normalisable there (a look_at 1e-30 from the position gives 0/0).
+  std::optional<Vec3> view;
   if (position && lookAt) {
+    const DVec3 d = *lookAt - *position;
+    const Vec3 v = d.toFloat();
+    const float view2 = lengthSquared(v);
     if (*position == *lookAt) {
       lookAtNode->fail("must differ from position (the view direction would be undefined), got " +
                        describeJson(lookAtNode->value()));
@@ -102,18 +101,20 @@ void parseCamera(LoadContext& ctx, const JsonNode& node) {
       lookAtNode->fail("look_at - position cannot be normalised in single precision, so there is no view direction "
                        "(make them differ by more than 1e-19 and less than 1e19), got " +
                        describeJson(lookAtNode->value()));
-    } else if (up && upNode && nearlyParallel(*up, *lookAt - *position)) {
+    } else if (up && upNode && nearlyParallel(*up, v)) {
       upNode->fail("must not be parallel to the view direction (look_at - position), got " +
                    describeJson(upNode->value()));
-    } else if (up && !upNode && nearlyParallel(*up, *lookAt - *position)) {
+    } else if (up && !upNode && nearlyParallel(*up, v)) {
       // The default up is implied: name the key the user has to add.
       ctx.issues.add(node.childPointer("up"),
                      "the default [0, 1, 0] is parallel to the view direction (look_at - position); "
                      "give an up vector");
+    } else {
+      view = v;
     }
   }
-  if (position) camera.position = *position;
-  if (lookAt) camera.lookAt = *lookAt;
+  camera.position = Vec3(0.0f);
+  if (view) camera.lookAt = *view;
   if (up) camera.up = normalisableDirection(*up);  // any nonzero length (the camera normalises in float)
   if (auto n = r.get("fov_deg"))
     if (auto v = readFloat(*n, NumberRule::open(0, 180))) camera.fovDeg = *v;

@@ -1,31 +1,22 @@
 #include "api/shape_checks.h"
 
+#include <cfloat>
 #include <cmath>
 
 #include "api/json_values.h"
 
 namespace specula::api {
-namespace {
-
-struct D3 {
-  double x, y, z;
-};
-D3 toDouble(Vec3 v) { return {v.x, v.y, v.z}; }
-double dotD(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-D3 crossD(D3 a, D3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-
-}  // namespace
 
 bool nearlyParallel(Vec3 a, Vec3 b, double sinTolerance) {
-  const D3 da = toDouble(a), db = toDouble(b);
-  const D3 c = crossD(da, db);
-  return dotD(c, c) <= sinTolerance * sinTolerance * dotD(da, da) * dotD(db, db);
+  const DVec3 da(a), db(b);
+  const DVec3 c = cross(da, db);
+  return dot(c, c) <= sinTolerance * sinTolerance * dot(da, da) * dot(db, db);
 }
 
 double cosineBetween(Vec3 a, Vec3 b) {
-  const D3 da = toDouble(a), db = toDouble(b);
-  const double denom = std::sqrt(dotD(da, da) * dotD(db, db));
-  return denom > 0 ? dotD(da, db) / denom : 0.0;
+  const DVec3 da(a), db(b);
+  const double denom = std::sqrt(dot(da, da) * dot(db, db));
+  return denom > 0 ? dot(da, db) / denom : 0.0;
 }
 
 Vec3 normalisableDirection(Vec3 v) {
@@ -42,9 +33,25 @@ bool nearlyOrthogonal(Vec3 a, Vec3 b, double cosTolerance) {
   return std::fabs(cosineBetween(a, b)) <= cosTolerance;
 }
 
-bool readParallelogram(ObjectReader& r, Vec3& corner, Vec3& edgeU, Vec3& edgeV) {
+const char* const kPointRangeRule =
+    "must be within single-precision range of the camera position (|x - camera| <= 3.4e38 on every axis)";
+
+bool withinFloatRange(DVec3 relative) { return maxAbsComponent(relative) <= double(FLT_MAX); }  // false for nan
+
+std::optional<Vec3> readPoint(const JsonNode& node, DVec3 origin) {
+  const auto p = readDVec3(node);
+  if (!p) return std::nullopt;
+  const DVec3 rel = *p - origin;
+  if (!withinFloatRange(rel)) {
+    node.fail(std::string(kPointRangeRule) + ", got " + describeJson(node.value()));
+    return std::nullopt;
+  }
+  return rel.toFloat();
+}
+
+bool readParallelogram(ObjectReader& r, DVec3 origin, Vec3& corner, Vec3& edgeU, Vec3& edgeV) {
   std::optional<Vec3> c, u, v;
-  if (auto n = r.require("corner")) c = readVec3(*n);
+  if (auto n = r.require("corner")) c = readPoint(*n, origin);
   if (auto n = r.require("edge_u")) u = readNonzeroVec3(*n);
   auto vNode = r.require("edge_v");
   if (vNode) v = readNonzeroVec3(*vNode);

@@ -1,6 +1,7 @@
 #pragma once
 // Geometric sanity checks shared by objects, lights and the camera, done in double precision.
 #include "api/json_reader.h"
+#include "core/math/dvec.h"
 #include "core/math/vec.h"
 
 namespace specula::api {
@@ -18,11 +19,18 @@ double cosineBetween(Vec3 a, Vec3 b);
 // returned exactly as given.
 Vec3 normalisableDirection(Vec3 v);
 
-// Largest coordinate magnitude a ray origin may have: Embree traces nothing beyond FLT_LARGE.
-constexpr double kMaxRayCoordinate = 1.8e18;
+// A position of the scene (3 finite numbers, any magnitude), returned relative to `origin` (the
+// camera position): subtracted in double, rounded once. The renderer keeps the scene in camera-
+// relative single precision, so the difference must be within float range on every axis
+// (|p - origin| <= 3.4e38); else it is an error at the node.
+std::optional<Vec3> readPoint(const JsonNode& node, DVec3 origin);
+// The same bound for a difference already taken.
+bool withinFloatRange(DVec3 relative);
+extern const char* const kPointRangeRule;  // "within single-precision range of the camera position ..."
 
 // `corner`, `edge_u`, `edge_v` of a rectangle or area light: edges nonzero and not parallel
-// (a zero-area parallelogram is an error at edge_v). False after reporting.
-bool readParallelogram(ObjectReader& r, Vec3& corner, Vec3& edgeU, Vec3& edgeV);
+// (a zero-area parallelogram is an error at edge_v); the corner relative to `origin` as readPoint.
+// False after reporting.
+bool readParallelogram(ObjectReader& r, DVec3 origin, Vec3& corner, Vec3& edgeU, Vec3& edgeV);
 
 }  // namespace specula::api

@@ -87,8 +87,13 @@ SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, fl
   return h;
 }
 
-void transformMesh(TriangleMesh& mesh, const Affine& xf) {
-  for (Vec3& p : mesh.positions) p = xf.point(p);
+void shiftMesh(TriangleMesh& mesh, DVec3 shift) {
+  if (shift == DVec3()) return;
+  for (Vec3& p : mesh.positions) p = (DVec3(p) + shift).toFloat();
+}
+
+void transformMesh(TriangleMesh& mesh, const Affine& xf, DVec3 shift) {
+  for (Vec3& p : mesh.positions) p = (DVec3(xf.point(p)) + shift).toFloat();
   // Inverse transpose = cofactor matrix / det; using the cofactors (times the sign of det) gives
   // the same direction after normalising without dividing by a possibly tiny determinant.
   const Mat3& m = xf.linear;

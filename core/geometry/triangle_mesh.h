@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/geometry/surface_hit.h"
+#include "core/math/dvec.h"
 #include "core/math/transform.h"
 
 namespace specula {
@@ -23,8 +24,12 @@ struct TriangleMesh {
 SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents = true,
                            bool uvs = true);
 
-// Applies the transform to positions and normals (normals with the inverse transpose).
-void transformMesh(TriangleMesh& mesh, const Affine& xf);
+// Applies the transform to positions and normals (normals with the inverse transpose); then adds
+// `shift` to every position in double, rounding once (the loader's camera-relative placement:
+// shift = translate - camera position, docs/numerics.md).
+void transformMesh(TriangleMesh& mesh, const Affine& xf, DVec3 shift = {});
+// Adds `shift` to every position in double, rounding once (a mesh placed without a transform).
+void shiftMesh(TriangleMesh& mesh, DVec3 shift);
 
 // Empty if valid; otherwise a message (index out of range, mismatched normal/uv counts, non-finite).
 std::string validateMesh(const TriangleMesh& mesh);

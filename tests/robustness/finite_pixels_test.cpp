@@ -85,11 +85,17 @@ TEST(FinitePixelsTest, LookAtIndistinguishableFromPositionIsRejected) {
                  "/camera/look_at", "view direction", "look_at 1e-30 from position");
 }
 
-TEST(FinitePixelsTest, CameraBeyondTheTraceableRangeIsRejected) {
-  // Embree traces no ray whose origin exceeds 1.844e18 in magnitude (and, with assertions, aborts
-  // the process on one): every camera ray would start there.
-  expectRejected(load(scene(R"({"position": [1e30, 1e30, 1e30], "look_at": [0, 0, 0]})", kObjects, kLights)),
-                 "/camera/position", "1.8e18", "camera at 1e30");
+TEST(FinitePixelsTest, CameraFarFromTheOriginRendersFinite) {
+  // The scene is stored relative to the camera (camera rays start at 0), so a camera at 1e30 sees a
+  // scene 1e30 away: hit points that far out, whose shadow rays Embree cannot trace (it takes no
+  // origin beyond 1.844e18), must still give finite pixels.
+  expectFinite(load(scene(R"({"position": [1e30, 1e30, 1e30], "look_at": [0, 0, 0]})", kObjects, kLights)),
+               "camera at 1e30");
+}
+
+TEST(FinitePixelsTest, PositionBeyondFloatRangeOfTheCameraIsRejected) {
+  expectRejected(load(scene(R"({"position": [1e300, 0, 4], "look_at": [1e300, 0, 0]})", kObjects, kLights)),
+                 "/objects/0/point", "single-precision range of the camera position", "camera at 1e300");
 }
 
 TEST(FinitePixelsTest, ZeroAreaLightIsRejected) {

@@ -69,7 +69,9 @@ std::vector<HostileCase> sceneCases() {
   c.push_back(setCase("RadiusHuge", kV, "/objects/0/radius", 1e300));
   c.push_back(setCase("ColorAbove1e30", kV, "/objects/0/material/color", 1e31));
   c.push_back(setCase("ColorNegative", kV, "/objects/0/material/color", -0.5));
-  c.push_back(setCase("CameraPositionHuge", kV, "/camera/position/0", 1e19, 400, "invalid-scene", "/camera/position"));
+  // The scene is stored relative to the camera: a camera 1e300 away leaves the view direction (and
+  // every position) beyond single precision; the first error is the view direction's.
+  c.push_back(setCase("CameraPositionHuge", kV, "/camera/position/0", 1e300, 400, "invalid-scene", "/camera/look_at"));
   c.push_back(sceneCase("CameraLooksAtItself", kV, [](json& s, const CaseContext&) {
     s["camera"]["look_at"] = s["camera"]["position"];
   }, "/camera/look_at"));
