@@ -62,8 +62,9 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 
 # Precompiled headers for the heavy third-party headers that most of our files include (JSON,
-# GoogleTest, httplib): parsing them was a third of a build's CPU time, paid by every build of
-# .ci/run (normal, ASan, TSan, the image's builder). -DSPECULA_PCH=OFF builds without them.
+# GoogleTest, httplib). Measured: a test file under ASan -O1 compiles 17% faster (10.3 s against
+# 12.4 s); in the -O2 build the optimiser dominates and the gain is within noise. .ci/run builds
+# twice under sanitizers, so it keeps them. -DSPECULA_PCH=OFF builds without them.
 option(SPECULA_PCH "Precompile the common third-party headers" ON)
 function(specula_precompile target)
   if(SPECULA_PCH)

@@ -114,6 +114,7 @@ void parseCamera(LoadContext& ctx, const JsonNode& node) {
     }
   }
   camera.position = Vec3(0.0f);
+  camera.worldPosition = ctx.origin;
   if (view) camera.lookAt = *view;
   if (up) camera.up = normalisableDirection(*up);  // any nonzero length (the camera normalises in float)
   if (auto n = r.get("fov_deg"))

@@ -42,11 +42,11 @@ std::optional<Vec3> readPoint(const JsonNode& node, DVec3 origin) {
   const auto p = readDVec3(node);
   if (!p) return std::nullopt;
   const DVec3 rel = *p - origin;
-  if (!withinFloatRange(rel)) {
-    node.fail(std::string(kPointRangeRule) + ", got " + describeJson(node.value()));
-    return std::nullopt;
-  }
-  return rel.toFloat();
+  if (withinFloatRange(rel)) return rel.toFloat();
+  for (int i = 0; i < 3; ++i)  // name the coordinate that is too far
+    if (!(std::fabs(rel[i]) <= double(FLT_MAX)))
+      node.element(size_t(i)).fail(std::string(kPointRangeRule) + ", got " + describeJson(node.value()[size_t(i)]));
+  return std::nullopt;
 }
 
 bool readParallelogram(ObjectReader& r, DVec3 origin, Vec3& corner, Vec3& edgeU, Vec3& edgeV) {

@@ -10,6 +10,7 @@
 #include "core/geometry/shape_list.h"
 #include "core/image/tonemap.h"
 #include "core/scene/lights.h"
+#include "core/math/dvec.h"
 #include "core/math/vec.h"
 #include "core/shading/texture.h"
 
@@ -38,8 +39,12 @@ struct RenderSettings {
 
 enum class FovAxis { Vertical, Horizontal };
 
+// Positions in a SceneDesc are relative to the camera when the loader made it (docs/numerics.md,
+// "Positions relative to the camera"): position is then 0 and worldPosition says where the camera is
+// in the scene's own coordinates (in double; the core does not use it).
 struct CameraDesc {
   Vec3 position, lookAt, up{0, 1, 0};
+  DVec3 worldPosition;
   float fovDeg = 40.0f;
   FovAxis fovAxis = FovAxis::Vertical;
 };

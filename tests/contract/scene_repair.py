@@ -1,6 +1,6 @@
 """A schemathesis hook: scenes generated as *valid* are made to satisfy the rules the JSON Schema
 cannot express (docs/scene-format.md, "JSON Schema": names that must exist, vectors that must not
-be parallel, index ranges, files that must exist, an Idempotency-Key used for one body only), and
+be parallel, positions within float range of the camera, index ranges, files that must exist, an Idempotency-Key used for one body only), and
 small enough to render in a moment, before they are sent. Cases generated as invalid are sent as generated. Each repair touches only a value
 that breaks one of those rules (or the size caps), so the rest of the generated scene is tested as is.
 """
@@ -51,6 +51,16 @@ def _camera(cam):
         cam["up"] = [view[1], -view[0], 0.0] if abs(view[2]) < 0.5 * _norm(view) else [0.0, 1.0, 0.0]
         if _parallel(cam["up"], view):
             cam["up"] = [1.0, 0.0, 0.0] if abs(view[0]) < 0.5 * _norm(view) else [0.0, 0.0, 1.0]
+
+
+FLT_MAX = 3.4028234663852886e38
+
+
+def _point(o, key, cam):
+    """A position within single-precision range of the camera (the scene is stored relative to it)."""
+    p = o.get(key)
+    if _vec(p) and any(not abs(x - c) <= FLT_MAX for x, c in zip(p, cam["position"])):
+        o[key] = [max(-1e30, min(1e30, x)) for x in p]
 
 
 def _material(m, textures):
@@ -118,13 +128,19 @@ def make_renderable(scene):
     materials = scene.get("materials", {})
     for m in materials.values():
         _material(m, textures)
+    cam = scene["camera"]
     for o in scene.get("objects", []):
         if isinstance(o, dict):
             _material(o.get("material"), textures)
             _object(o, materials)
+            for key in ("center", "point", "corner"):
+                _point(o, key, cam)
     for light in scene.get("lights", []):
-        if isinstance(light, dict) and light.get("type") == "area":
-            _edges(light, "edge_u", "edge_v")
+        if isinstance(light, dict):
+            for key in ("position", "corner"):
+                _point(light, key, cam)
+            if light.get("type") == "area":
+                _edges(light, "edge_u", "edge_v")
 
 
 @schemathesis.hook

@@ -89,13 +89,15 @@ TEST(FinitePixelsTest, CameraFarFromTheOriginRendersFinite) {
   // The scene is stored relative to the camera (camera rays start at 0), so a camera at 1e30 sees a
   // scene 1e30 away: hit points that far out, whose shadow rays Embree cannot trace (it takes no
   // origin beyond 1.844e18), must still give finite pixels.
-  expectFinite(load(scene(R"({"position": [1e30, 1e30, 1e30], "look_at": [0, 0, 0]})", kObjects, kLights)),
+  // (It looks towards the scene: look_at - position must be normalisable in float, below ~1e19.)
+  expectFinite(load(scene(R"({"position": [1e30, 1e30, 1e30], "look_at": [9.99999999999e29, 9.99999999999e29, 9.99999999999e29]})",
+                          kObjects, kLights)),
                "camera at 1e30");
 }
 
 TEST(FinitePixelsTest, PositionBeyondFloatRangeOfTheCameraIsRejected) {
   expectRejected(load(scene(R"({"position": [1e300, 0, 4], "look_at": [1e300, 0, 0]})", kObjects, kLights)),
-                 "/objects/0/point", "single-precision range of the camera position", "camera at 1e300");
+                 "/objects/0/point/0", "single-precision range of the camera position", "camera at 1e300");
 }
 
 TEST(FinitePixelsTest, ZeroAreaLightIsRejected) {

@@ -199,7 +199,7 @@ TEST(WorldPositionLimits, PositionsAreLimitedRelativeToTheCameraNotTheOrigin) {
     ADD_FAILURE() << "a sphere 1e39 from the camera was accepted";
   } catch (const SceneError& e) {
     ASSERT_FALSE(e.issues().empty());
-    EXPECT_EQ(e.issues()[0].pointer, "/objects/1/center") << e.what();
+    EXPECT_EQ(e.issues()[0].pointer, "/objects/1/center/1") << e.what();
     EXPECT_NE(e.issues()[0].message.find("within single-precision range of the camera position"), std::string::npos)
         << e.what();
   }

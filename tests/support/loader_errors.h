@@ -19,6 +19,11 @@ inline nlohmann::json minimalScene() {
           {"objects", nlohmann::json::array()}};
 }
 
+// Where a position of the scene's JSON lands in the loaded SceneDesc: relative to the camera.
+inline Vec3 cameraRelative(const SceneDesc& s, Vec3 world) {
+  return (DVec3(world) - s.camera.worldPosition).toFloat();
+}
+
 // The issues parseScene refuses doc with; none if it loads.
 inline std::vector<api::SceneIssue> issuesOf(const nlohmann::json& doc, const api::LoadOptions& options = {}) {
   try {

@@ -58,7 +58,7 @@ TEST(SceneLoaderMesh, InlineArrays) {
   const SceneDesc s = parseScene(sceneWith({mesh(keys)}), {});
   const TriangleMesh& m = meshOf(s, 0);
   ASSERT_EQ(m.positions.size(), 4u);
-  EXPECT_EQ(m.positions[2], Vec3(1, 1, 0));
+  EXPECT_EQ(m.positions[2], test::cameraRelative(s, Vec3(1, 1, 0)));
   ASSERT_EQ(m.indices.size(), 2u);
   EXPECT_EQ(m.indices[1], (std::array<uint32_t, 3>{0, 2, 3}));
   ASSERT_EQ(m.normals.size(), 4u);
@@ -131,9 +131,9 @@ TEST(SceneLoaderMesh, TransformIsAppliedToVerticesAndNormals) {
   const SceneDesc scene = parseScene(sceneWith({mesh(keys)}), {});
   const TriangleMesh& m = meshOf(scene, 0);
   // p' = T + Rz(90) * (2 p): (1,0,0) -> (0,2,0) + T; (0,1,0) -> (-2,0,0) + T; (0,0,1) -> (0,0,2) + T.
-  expectNear(m.positions[0], Vec3(1, 4, 3));
-  expectNear(m.positions[1], Vec3(-1, 2, 3));
-  expectNear(m.positions[2], Vec3(1, 2, 5));
+  expectNear(m.positions[0], test::cameraRelative(scene, Vec3(1, 4, 3)));
+  expectNear(m.positions[1], test::cameraRelative(scene, Vec3(-1, 2, 3)));
+  expectNear(m.positions[2], test::cameraRelative(scene, Vec3(1, 2, 5)));
   // Normals follow the rotation (uniform scale only changes their length).
   expectNear(safeNormalize(m.normals[0], Vec3()), Vec3(0, 1, 0));
   expectNear(safeNormalize(m.normals[1], Vec3()), Vec3(-1, 0, 0));
@@ -142,7 +142,8 @@ TEST(SceneLoaderMesh, TransformIsAppliedToVerticesAndNormals) {
   keys = {{"vertices", {{1, 1, 1}, {0, 0, 0}, {1, 0, 0}}},
           {"indices", {{0, 1, 2}}},
           {"transform", {{"scale", {1, 2, 3}}, {"rotate_deg", {90, 0, 0}}}}};
-  expectNear(meshOf(parseScene(sceneWith({mesh(keys)}), {}), 0).positions[0], Vec3(1, -3, 2));
+  const SceneDesc rotated = parseScene(sceneWith({mesh(keys)}), {});
+  expectNear(meshOf(rotated, 0).positions[0], test::cameraRelative(rotated, Vec3(1, -3, 2)));
 }
 
 TEST(SceneLoaderMesh, TransformRules) {
@@ -184,7 +185,7 @@ TEST(SceneLoaderMesh, FilesLoadFromTheAssetRoot) {
   EXPECT_EQ(tri.uvs.size(), 3u);
   const TriangleMesh& q = meshOf(s, 1);
   ASSERT_EQ(q.indices.size(), 2u);
-  for (const Vec3& p : q.positions) EXPECT_EQ(p.z, 2.0f);
+  for (const Vec3& p : q.positions) EXPECT_EQ(p.z, test::cameraRelative(s, Vec3(0, 0, 2)).z);
 }
 
 TEST(SceneLoaderMesh, FileRules) {

@@ -40,7 +40,7 @@ TEST(SceneLoaderObjects, Sphere) {
   const SceneDesc s = parseScene(sceneWith({object("sphere", {{"center", {1, 2, 3}}, {"radius", 0.5}})}), {});
   ASSERT_EQ(s.objects.size(), 1u);
   const auto& sphere = std::get<SphereDesc>(s.objects[0].shape);
-  EXPECT_EQ(sphere.center, Vec3(1, 2, 3));
+  EXPECT_EQ(sphere.center, test::cameraRelative(s, Vec3(1, 2, 3)));
   EXPECT_EQ(sphere.radius, 0.5f);
   EXPECT_TRUE(objectIssue(object("sphere", {{"center", {0, 0, 0}}, {"radius", 0}}), "/objects/0/radius", "must be > 0, got 0"));
   EXPECT_TRUE(objectIssue(object("sphere", {{"radius", 1}}), "/objects/0/center", "required"));
@@ -70,7 +70,7 @@ TEST(SceneLoaderObjects, Ellipsoid) {
   const json axes = {{1, 1, 0}, {-2, 2, 0}, {0, 0, 3}};
   const SceneDesc s = parseScene(sceneWith({object("ellipsoid", {{"center", {0, 1, 0}}, {"axes", axes}})}), {});
   const auto& e = std::get<EllipsoidDesc>(s.objects[0].shape);
-  EXPECT_EQ(e.center, Vec3(0, 1, 0));
+  EXPECT_EQ(e.center, test::cameraRelative(s, Vec3(0, 1, 0)));
   EXPECT_EQ(e.axes[0], Vec3(1, 1, 0));
   EXPECT_EQ(e.axes[1], Vec3(-2, 2, 0));
   EXPECT_EQ(e.axes[2], Vec3(0, 0, 3));
@@ -88,7 +88,7 @@ TEST(SceneLoaderObjects, Ellipsoid) {
 TEST(SceneLoaderObjects, Plane) {
   SceneDesc s = parseScene(sceneWith({object("plane", {{"point", {0, -1, 0}}, {"normal", {0, 2, 0}}})}), {});
   auto p = std::get<PlaneDesc>(s.objects[0].shape);
-  EXPECT_EQ(p.point, Vec3(0, -1, 0));
+  EXPECT_EQ(p.point, test::cameraRelative(s, Vec3(0, -1, 0)));
   EXPECT_EQ(p.normal, Vec3(0, 2, 0));
   EXPECT_EQ(p.uAxis, Vec3(0, 0, 0));  // none given: core picks one
   EXPECT_EQ(p.uvScale.x, 1.0f);
@@ -121,7 +121,7 @@ TEST(SceneLoaderObjects, Rectangle) {
   const SceneDesc s = parseScene(
       sceneWith({object("rectangle", {{"corner", {0, 0, 0}}, {"edge_u", {2, 0, 0}}, {"edge_v", {1, 1, 0}}})}), {});
   const auto& r = std::get<RectangleDesc>(s.objects[0].shape);  // a parallelogram is fine
-  EXPECT_EQ(r.corner, Vec3(0, 0, 0));
+  EXPECT_EQ(r.corner, test::cameraRelative(s, Vec3(0, 0, 0)));
   EXPECT_EQ(r.edgeU, Vec3(2, 0, 0));
   EXPECT_EQ(r.edgeV, Vec3(1, 1, 0));
   EXPECT_TRUE(objectIssue(object("rectangle", {{"corner", {0, 0, 0}}, {"edge_u", {0, 0, 0}}, {"edge_v", {1, 1, 0}}}),
@@ -141,13 +141,13 @@ TEST(SceneLoaderLights, EveryTypeWithDefaults) {
   const SceneDesc s = parseScene(sceneWith(json::array(), lights), {});
   ASSERT_EQ(s.lights.size(), 4u);
   const auto& point = std::get<PointLightDesc>(s.lights[0]);
-  EXPECT_EQ(point.position, Vec3(0, 5, 0));
+  EXPECT_EQ(point.position, test::cameraRelative(s, Vec3(0, 5, 0)));
   EXPECT_EQ(point.intensity, Color(10.0f));
   const auto& dir = std::get<DirectionalLightDesc>(s.lights[1]);
   EXPECT_EQ(dir.direction, Vec3(0, -1, -1));
   EXPECT_EQ(dir.irradiance, Color(1, 2, 3));
   const auto& area = std::get<AreaLightDesc>(s.lights[2]);
-  EXPECT_EQ(area.corner, Vec3(0, 2, 0));
+  EXPECT_EQ(area.corner, test::cameraRelative(s, Vec3(0, 2, 0)));
   EXPECT_EQ(area.edgeU, Vec3(1, 0, 0));
   EXPECT_EQ(area.edgeV, Vec3(0, 0, 1));
   EXPECT_EQ(area.radiance, Color(5.0f));

@@ -38,8 +38,10 @@ TEST(SceneLoaderSettings, AppliesEveryContractDefault) {
   EXPECT_EQ(s.render.seed, 0u);
   EXPECT_FALSE(s.render.targetError.has_value());
   EXPECT_FALSE(s.render.timeLimitS.has_value());
-  EXPECT_EQ(s.camera.position, Vec3(0, 0, 5));
-  EXPECT_EQ(s.camera.lookAt, Vec3(0, 0, 0));
+  // The scene is stored relative to the camera: the camera at the origin, look_at - position.
+  EXPECT_EQ(s.camera.position, Vec3(0, 0, 0));
+  EXPECT_EQ(s.camera.worldPosition, DVec3(0, 0, 5));
+  EXPECT_EQ(s.camera.lookAt, Vec3(0, 0, -5));
   EXPECT_EQ(s.camera.up, Vec3(0, 1, 0));
   EXPECT_EQ(s.camera.fovDeg, 40.0f);
   EXPECT_EQ(s.camera.fovAxis, FovAxis::Vertical);
@@ -76,7 +78,7 @@ TEST(SceneLoaderSettings, ReadsEveryExplicitValue) {
   EXPECT_EQ(s.render.seed, 42u);
   EXPECT_EQ(s.render.targetError, 0.01f);
   EXPECT_EQ(s.render.timeLimitS, 2.5);
-  EXPECT_EQ(s.camera.position, Vec3(1, 2, 3));
+  EXPECT_EQ(s.camera.worldPosition, DVec3(1, 2, 3));
   EXPECT_EQ(s.camera.up, Vec3(0, 0, 1));
   EXPECT_EQ(s.camera.fovDeg, 60.0f);
   EXPECT_EQ(s.camera.fovAxis, FovAxis::Horizontal);
@@ -202,7 +204,8 @@ TEST(SceneLoaderSettings, CameraRules) {
   EXPECT_TRUE(onlyIssue(cam("fov_axis", "diagonal"), "/camera/fov_axis", "must be one of \"vertical\", \"horizontal\""));
   EXPECT_TRUE(onlyIssue(cam("position", {1, 2}), "/camera/position", "must be an array of 3 numbers, got [1,2]"));
   EXPECT_TRUE(onlyIssue(cam("position", {1, "a", 3}), "/camera/position/1", "must be a number, got \"a\""));
-  EXPECT_TRUE(onlyIssue(cam("position", {1, 1e39, 3}), "/camera/position/1", "single-precision"));
+  // The camera may be anywhere; 1e39 from what it looks at, the view direction cannot be formed.
+  EXPECT_TRUE(onlyIssue(cam("position", {1, 1e39, 3}), "/camera/look_at", "cannot be normalised in single precision"));
   EXPECT_TRUE(onlyIssue(cam("lookat", {0, 0, 0}), "/camera/lookat", "unknown key (did you mean \"look_at\"?)"));
 }
 
