@@ -31,8 +31,11 @@ bool fastVec3(const json& v, Vec3& out) {
          fastFloat(v[2], out.z);
 }
 
-// An array of vec3 (nonzero when `nonzero`); false after reporting.
-bool readVec3Array(const JsonNode& node, bool nonzero, std::vector<Vec3>& out) {
+// An array of [x, y, z] entries: `fast` converts a well-formed entry without building a JSON
+// Pointer (false: it is not one); any other entry goes to `slow`, which reports what is wrong.
+// False after reporting.
+template <class Fast, class Slow>
+bool readTriples(const JsonNode& node, std::vector<Vec3>& out, Fast fast, Slow slow) {
   if (!node.value().is_array()) {
     node.expected("an array of [x, y, z] triples");
     return false;
@@ -41,40 +44,34 @@ bool readVec3Array(const JsonNode& node, bool nonzero, std::vector<Vec3>& out) {
   out.reserve(node.value().size());
   for (size_t i = 0; i < node.value().size(); ++i) {
     Vec3 v;
-    if (fastVec3(node.value()[i], v) && (!nonzero || v != Vec3(0.0f))) {
+    if (fast(node.value()[i], v)) {
       out.push_back(v);
       continue;
     }
-    const JsonNode e = node.element(i);
-    auto slow = nonzero ? readNonzeroVec3(e) : readVec3(e);
-    out.push_back(slow.value_or(Vec3()));
-    ok = ok && slow.has_value();
+    const std::optional<Vec3> checked = slow(node.element(i));
+    out.push_back(checked.value_or(Vec3()));
+    ok = ok && checked.has_value();
   }
   return ok;
 }
 
-// An array of positions, each returned relative to `origin` as readPoint does; false after reporting.
+// An array of vec3 (nonzero when `nonzero`).
+bool readVec3Array(const JsonNode& node, bool nonzero, std::vector<Vec3>& out) {
+  return readTriples(
+      node, out, [&](const json& v, Vec3& f) { return fastVec3(v, f) && (!nonzero || f != Vec3(0.0f)); },
+      [&](const JsonNode& e) { return nonzero ? readNonzeroVec3(e) : readVec3(e); });
+}
+
+// An array of positions, each returned relative to `origin` as readPoint does.
 bool readPointArray(const JsonNode& node, DVec3 origin, std::vector<Vec3>& out) {
-  if (!node.value().is_array()) {
-    node.expected("an array of [x, y, z] triples");
-    return false;
-  }
-  bool ok = true;
-  out.reserve(node.value().size());
-  for (size_t i = 0; i < node.value().size(); ++i) {
-    const json& v = node.value()[i];
-    if (v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() && v[2].is_number()) {
-      const DVec3 rel = DVec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()) - origin;
-      if (withinFloatRange(rel)) {
-        out.push_back(rel.toFloat());
-        continue;
-      }
-    }
-    auto slow = readPoint(node.element(i), origin);
-    out.push_back(slow.value_or(Vec3()));
-    ok = ok && slow.has_value();
-  }
-  return ok;
+  const auto fast = [&](const json& v, Vec3& f) {
+    if (!(v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() && v[2].is_number())) return false;
+    const DVec3 rel = DVec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()) - origin;
+    if (!withinFloatRange(rel)) return false;
+    f = rel.toFloat();
+    return true;
+  };
+  return readTriples(node, out, fast, [&](const JsonNode& e) { return readPoint(e, origin); });
 }
 
 bool readUvArray(const JsonNode& node, std::vector<Vec2>& out) {
