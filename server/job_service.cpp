@@ -95,8 +95,12 @@ std::vector<api::JobStatus> JobService::list() const {
 api::JobStatus JobService::statusOf(const Job& job) const {
   api::JobStatus s = job.status();
   if (s.state == JobState::Queued) {
-    s.queuePosition = queue_->position(job);
-    if (s.queuePosition > 0) s.queueEtaS = queueEta(job);
+    // The snapshot says queued, but a worker may have taken the job off the queue since (it marks
+    // it running a moment later): then it is the next to start, and it starts now. Position 0 is
+    // never reported for a queued job (the API's queue_position is >= 1; schemathesis caught it).
+    const int position = queue_->position(job);
+    s.queuePosition = position > 0 ? position : 1;
+    s.queueEtaS = position > 0 ? queueEta(job) : std::optional<double>(0.0);
   }
   return s;
 }
