@@ -32,19 +32,8 @@ KEYRING=/usr/share/keyrings/debian-archive-keyring.gpg
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/sources.d" "$work/lists/partial" "$work/cache/archives/partial" "$work/src"
-cat >"$work/sources.d/$SUITE.sources" <<EOF
-Types: deb-src
-URIs: $URI
-Suites: $SUITE
-Components: main
-Signed-By: $KEYRING
-EOF
-APT_OPTS=(
-  -o Dir::Etc::SourceList=/dev/null -o Dir::Etc::SourceParts="$work/sources.d"
-  -o Dir::State::Lists="$work/lists" -o Dir::Cache="$work/cache" -o Dir::State::Status=/dev/null
-  -o APT::Sandbox::User=root -qq
-)
+mkdir -p "$work/src"
+private_apt "$work/apt" "$SUITE" "$URI" "$KEYRING"
 echo "fetch-httplib: $PACKAGE source from $URI $SUITE"
 apt-get "${APT_OPTS[@]}" update
 (cd "$work/src" && apt-get "${APT_OPTS[@]}" source --download-only "$PACKAGE")

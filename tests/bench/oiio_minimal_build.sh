@@ -87,19 +87,8 @@ trap cleanup EXIT
 URI=$(archive_uri | head -n 1)
 [ -n "$URI" ] || die "no Debian archive found in /etc/apt/sources*"
 
-mkdir -p "$work/apt/sources.d" "$work/apt/lists/partial" "$work/apt/cache/archives/partial" "$work/src"
-cat >"$work/apt/sources.d/$SUITE.sources" <<EOF
-Types: deb-src
-URIs: $URI
-Suites: $SUITE
-Components: main
-Signed-By: $KEYRING
-EOF
-APT_OPTS=(
-  -o Dir::Etc::SourceList=/dev/null -o Dir::Etc::SourceParts="$work/apt/sources.d"
-  -o Dir::State::Lists="$work/apt/lists" -o Dir::Cache="$work/apt/cache" -o Dir::State::Status=/dev/null
-  -o APT::Sandbox::User=root -qq
-)
+mkdir -p "$work/src"
+private_apt "$work/apt" "$SUITE" "$URI" "$KEYRING"
 say "$PACKAGE source from $URI $SUITE"
 apt-get "${APT_OPTS[@]}" update
 cd "$work/src"
