@@ -64,7 +64,7 @@ json getStatus(httplib::Client& c, const std::string& id) {
 }
 
 json waitFor(httplib::Client& c, const std::string& id, const std::function<bool(const json&)>& done,
-             std::chrono::seconds limit) {
+             std::chrono::seconds limit, std::chrono::milliseconds interval) {
   const auto deadline = std::chrono::steady_clock::now() + limit;
   json status;
   while (true) {
@@ -74,7 +74,7 @@ json waitFor(httplib::Client& c, const std::string& id, const std::function<bool
       ADD_FAILURE() << "job " << id << " did not get there in " << limit.count() << " s; last status " << status.dump();
       return status;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(interval);
   }
 }
 

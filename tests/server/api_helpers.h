@@ -24,9 +24,11 @@ int srgb8(double linear);
 nlohmann::json postJob(httplib::Client& c, const std::string& scene, int expectStatus = 202,
                        const httplib::Headers& headers = {});
 nlohmann::json getStatus(httplib::Client& c, const std::string& id);
-// Polls the job until `done` holds for its status (or `limit` passes); returns the last status.
+// Polls the job every `interval` until `done` holds for its status (or `limit` passes); returns the
+// last status.
 nlohmann::json waitFor(httplib::Client& c, const std::string& id, const std::function<bool(const nlohmann::json&)>& done,
-                       std::chrono::seconds limit = std::chrono::seconds(60));
+                       std::chrono::seconds limit = std::chrono::seconds(60),
+                       std::chrono::milliseconds interval = std::chrono::milliseconds(20));
 nlohmann::json waitForState(httplib::Client& c, const std::string& id, const std::string& state,
                             std::chrono::seconds limit = std::chrono::seconds(60));
 bool isFinished(const nlohmann::json& status);

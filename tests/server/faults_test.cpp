@@ -202,13 +202,7 @@ TEST(ServerFaults, WritesThatFailGiveClearErrorsAndTheServerKeepsServing) {
   constexpr rlim_t kLimit = 96 << 10;
   const std::string big = heavyScene(1024, 1024, 1), small = backgroundScene(8, 8, 0.25);
   const auto waitSlowly = [](httplib::Client& c, const std::string& id) {
-    json s;
-    for (const auto end = Clock::now() + seconds(120); Clock::now() < end;) {
-      s = getStatus(c, id);
-      if (isFinished(s)) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(250));
-    }
-    return s;
+    return waitFor(c, id, isFinished, seconds(120), std::chrono::milliseconds(250));
   };
   std::string unsaved, saved, savedImage;
   {

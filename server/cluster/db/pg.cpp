@@ -145,25 +145,28 @@ std::string PgResult::text(int row, int col) const {
   return std::string(PQgetvalue(result_, row, col), static_cast<size_t>(PQgetlength(result_, row, col)));
 }
 
+namespace {
+// The whole text of a non-null cell read as a T by from_chars (for double it reads "NaN",
+// "Infinity" and "-Infinity" too, case-insensitive, as strtod does); else a cellError.
+template <class T>
+T parseCell(const char* v, int length, const char* what, int row, int col) {
+  if (!v) cellError(what, row, col, nullptr);
+  const char* end = v + length;
+  T out = 0;
+  const auto r = std::from_chars(v, end, out);
+  if (r.ec != std::errc() || r.ptr != end) cellError(what, row, col, v);
+  return out;
+}
+}  // namespace
+
 int64_t PgResult::int64(int row, int col) const {
   const char* v = cell(row, col);
-  if (!v) cellError("an integer", row, col, nullptr);
-  const char* end = v + PQgetlength(result_, row, col);
-  int64_t out = 0;
-  const auto r = std::from_chars(v, end, out);
-  if (r.ec != std::errc() || r.ptr != end) cellError("an integer", row, col, v);
-  return out;
+  return parseCell<int64_t>(v, v ? PQgetlength(result_, row, col) : 0, "an integer", row, col);
 }
 
 double PgResult::float64(int row, int col) const {
   const char* v = cell(row, col);
-  if (!v) cellError("a number", row, col, nullptr);
-  // from_chars reads "NaN", "Infinity" and "-Infinity" too (case-insensitive, as strtod does).
-  const char* end = v + PQgetlength(result_, row, col);
-  double out = 0;
-  const auto r = std::from_chars(v, end, out);
-  if (r.ec != std::errc() || r.ptr != end) cellError("a number", row, col, v);
-  return out;
+  return parseCell<double>(v, v ? PQgetlength(result_, row, col) : 0, "a number", row, col);
 }
 
 bool PgResult::boolean(int row, int col) const {
