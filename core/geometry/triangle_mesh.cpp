@@ -1,6 +1,7 @@
 // Triangle-mesh surface reconstruction from barycentrics, transforms and validation.
 #include "core/geometry/triangle_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -36,6 +37,32 @@ inline Vec3 geometricNormal(Vec3 p0, Vec3 p1, Vec3 p2) {
   return rescaledNormal(p0, p1, p2);
 }
 
+// The shadow terminator (Hanika 2021, "Hacking the shadow terminator"): a shading point on a flat
+// triangle of a smooth mesh lies below the surface its vertex normals describe, so near the
+// terminator its shadow rays hit the neighbouring triangles. Project p onto the tangent plane of
+// each vertex where p lies below it, p_i' = p - min(0, (p - p_i).n_i) n_i, and take the
+// barycentric blend p' = sum b_i p_i'. Each term moves p along its n_i only, so the blend is on
+// ng's side and in concave regions (p above every vertex plane) nothing moves. The back side is the
+// same with the normals negated. Unit normals, each flipped into ng's hemisphere like ns. From the
+// lifted point the shadow ray also decides for light below the triangle's plane that the shading
+// normal still faces (Integrator::direct), which is what rounds the terminator off: on a convex mesh
+// a ray that leaves a facet's plane upwards never meets the mesh again, so the steps came only from
+// cutting such light off. Tested against the analytic sphere: tests/robustness/shadow_terminator_test.
+void liftTowardsSmoothSurface(SurfaceHit& h, const std::array<Vec3, 3>& p, const std::array<Vec3, 3>& n,
+                              const std::array<float, 3>& b) {
+  Vec3 front, back;
+  for (int i = 0; i < 3; ++i) {
+    Vec3 ni = safeNormalize(n[i], h.ng);
+    if (dot(ni, h.ng) < 0.0f) ni = -ni;
+    const float d = dot(h.p - p[i], ni);  // height of p above vertex i's tangent plane
+    const float w = std::max(b[i], 0.0f) * d;  // Embree's b0 = 1 - u - v can round below 0
+    if (d < 0.0f) front -= ni * w;
+    else back -= ni * w;
+  }
+  h.shadowLift[0] = front;
+  h.shadowLift[1] = back;
+}
+
 }  // namespace
 
 SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents, bool uvs) {
@@ -59,9 +86,10 @@ SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, fl
 
   h.ns = h.ng;
   if (!mesh.normals.empty()) {
-    const Vec3 n = mesh.normals[tri[0]] * b0 + mesh.normals[tri[1]] * b1 + mesh.normals[tri[2]] * b2;
-    h.ns = safeNormalize(n, h.ng);
+    const Vec3 n0 = mesh.normals[tri[0]], n1 = mesh.normals[tri[1]], n2 = mesh.normals[tri[2]];
+    h.ns = safeNormalize(n0 * b0 + n1 * b1 + n2 * b2, h.ng);
     if (dot(h.ns, h.ng) < 0.0f) h.ns = -h.ns;
+    liftTowardsSmoothSurface(h, {p0, p1, p2}, {n0, n1, n2}, {b0, b1, b2});
   }
 
   if (!mesh.uvs.empty() && (uvs || tangents)) {

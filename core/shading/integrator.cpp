@@ -26,6 +26,8 @@ struct Integrator::Shading {
   Vec3 ngF;  // geometric normal on the viewer's side
   Vec3 nsF;  // shading normal on the viewer's side (normal-mapped, corrected)
   Vec3 wo;   // towards the viewer, unit
+  Vec3 shadowP, shadowPError;  // where shadow rays start from, before the offset, and its error bound
+  bool lifted;                 // shadowP is not the hit (a smooth mesh)
   Color rho;
   const Material* material;
 };
@@ -71,6 +73,7 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
   if (m.normalMap >= 0 && sh.hit.hasUV) ns = applyNormalMap(sh.hit, scene_.textures()[m.normalMap].eval(sh.hit.uv));
   sh.nsF = negateIf(ns, !outside);
   if (sh.nsF != sh.ngF) sh.nsF = ensureValidReflection(sh.ngF, sh.wo, sh.nsF);
+  setShadowOrigin(sh, outside);
   sh.rho = m.color.texture >= 0 ? scene_.textures()[m.color.texture].eval(sh.hit.uv) : m.color.constant;
 
   Color result(0.0f);
@@ -134,7 +137,9 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
         if (!at.sample(u, s)) continue;
         const Vec3 wi = loadSeparately(s.wi);  // just stored by sample() (core/math/vec.h)
         const float cosS = dot(sh.nsF, wi);
-        if (cosS <= 0.0f || dot(sh.ngF, wi) <= 0.0f) continue;
+        // Light from behind the geometric surface is cut off, except at a lifted shading point of a
+        // smooth mesh, where the shadow ray decides (setShadowOrigin).
+        if (cosS <= 0.0f || (dot(sh.ngF, wi) <= 0.0f && !sh.lifted)) continue;
         const float v = s.atInfinity ? visibilityAlong(sh, wi, stats) : visibilityTo(sh, loadSeparately(s.point), stats);
         if (v > 0.0f) acc += brdf(wi) * loadSeparately(s.radiance) * (cosS * s.scale * v);
       }
@@ -144,13 +149,27 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
   return sum;
 }
 
+void Integrator::setShadowOrigin(Shading& sh, bool outside) {
+  const Vec3 lift = loadSeparately(sh.hit.shadowLift[outside ? 0 : 1]);
+  if (lift == Vec3(0.0f)) {  // every shape but a smooth mesh: the hit itself, bit for bit
+    sh.shadowP = sh.hit.p;
+    sh.shadowPError = sh.hit.pError;
+    sh.lifted = false;
+    return;
+  }
+  // The lift is a sum of three products (error gamma4 of its magnitude); adding it rounds once more.
+  sh.shadowP = sh.hit.p + lift;
+  sh.shadowPError = sh.hit.pError + abs(lift) * gammaBound(4) + abs(sh.shadowP) * gammaBound(1);
+  sh.lifted = true;
+}
+
 float Integrator::visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const {
-  const Ray ray{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wi), wi};
+  const Ray ray{offsetRayOrigin(sh.shadowP, sh.shadowPError, sh.hit.ng, wi), wi};
   return visibility(ray, kInf, stats);
 }
 
 float Integrator::visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const {
-  const Vec3 origin = offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, target - sh.hit.p);
+  const Vec3 origin = offsetRayOrigin(sh.shadowP, sh.shadowPError, sh.hit.ng, target - sh.shadowP);
   return visibility(Ray{origin, target - origin}, kShadowTMax, stats);
 }
 

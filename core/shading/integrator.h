@@ -28,6 +28,9 @@ class Integrator {
               const PixelSampler& sampler, TraceStats& stats) const;
   Color shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
               const PixelSampler& sampler, TraceStats& stats) const;
+  // Where the shading point's shadow rays start: the hit, or on a smooth mesh the hit lifted
+  // towards the surface the normals describe (SurfaceHit::shadowLift, on the viewer's side).
+  static void setShadowOrigin(Shading& sh, bool outside);
   Color direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats) const;
   // Fraction of light that reaches the shading point from infinitely far along the unit `wi`.
   float visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const;

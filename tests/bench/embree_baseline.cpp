@@ -125,12 +125,30 @@ struct Baseline {
     const Vec3 pErr = (abs(q0) + abs(q1) + abs(q2)) * gammaBound(7);
     const Vec3 ng = normalize(cross(pos[tri[1]] - pos[tri[0]], pos[tri[2]] - pos[tri[0]]));
     Vec3 ns = ng;
+    const bool outside = dot(d, ng) <= 0.0f;
+    // Shadow rays of a smooth mesh start from p lifted onto the corners' tangent planes (Hanika
+    // 2021) on the viewer's side, and decide alone for light below the triangle's plane, as in
+    // Specula (the same rays; docs/numerics.md, "The shadow terminator").
+    Vec3 sp = p, spErr = pErr;
+    bool lifted = false;
     if (!mesh.mesh->normals.empty()) {
       const auto& nr = mesh.mesh->normals;
       ns = normalize(nr[tri[0]] * b0 + nr[tri[1]] * b1 + nr[tri[2]] * b2);
       if (dot(ns, ng) < 0.0f) ns = -ns;
+      Vec3 lift;
+      const float b[3] = {b0, b1, b2};
+      for (int i = 0; i < 3; ++i) {
+        Vec3 n = normalize(nr[tri[i]]);
+        if (dot(n, ng) < 0.0f) n = -n;
+        const float h = dot(p - pos[tri[i]], n);
+        if (outside ? h < 0.0f : h > 0.0f) lift -= n * (std::max(b[i], 0.0f) * h);
+      }
+      if (lift != Vec3(0.0f)) {
+        sp = p + lift;
+        spErr = pErr + abs(lift) * gammaBound(4) + abs(sp) * gammaBound(1);
+        lifted = true;
+      }
     }
-    const bool outside = dot(d, ng) <= 0.0f;
     const Vec3 ngF = outside ? ng : -ng, wo = -d;
     Vec3 nsF = outside ? ns : -ns;
     if (nsF != ngF) nsF = ensureValidReflection(ngF, wo, nsF);
@@ -142,8 +160,8 @@ struct Baseline {
         const float d2 = lengthSquared(toL);
         const Vec3 wi = toL / std::sqrt(d2);
         const float cosS = dot(nsF, wi);
-        if (cosS <= 0.0f || dot(ngF, wi) <= 0.0f) continue;
-        const Vec3 so = offsetRayOrigin(p, pErr, ng, toL), sd = lp - so;
+        if (cosS <= 0.0f || (dot(ngF, wi) <= 0.0f && !lifted)) continue;
+        const Vec3 so = offsetRayOrigin(sp, spErr, ng, lp - sp), sd = lp - so;
         RTCRay sr = {so.x, so.y, so.z, 0.0f, sd.x, sd.y, sd.z, 0.0f, 1.0f - 1e-4f, 0xffffffffu, 0, 0};
         rtcOccluded1(scene, &ctx, &sr);
         ++rays;

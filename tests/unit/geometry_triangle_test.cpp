@@ -349,6 +349,39 @@ TEST(TriangleTest, ShadingNormalFollowsGeometricHemisphere) {
   EXPECT_LT(length(h.ns - normalize(Vec3(1, 0, 1))), 1e-6f);
 }
 
+// The shadow terminator's lift (Hanika 2021): p' = sum b_i (p - min(0, (p - p_i).n_i) n_i), worked out
+// by hand for a face of the octahedron inscribed in the unit sphere.
+TEST(TriangleTest, ShadowLiftFollowsTheCornersTangentPlanes) {
+  TriangleMesh m;
+  for (int i = 0; i < 3; ++i) m.positions.push_back(Vec3(i == 0, i == 1, i == 2));
+  m.indices.push_back({0, 1, 2});
+  // Flat shading: no lift at all, bit for bit (shadow rays start where they always did).
+  Rng rng(31);
+  for (int i = 0; i < 1000; ++i) {
+    const float b1 = float(rng.uni(0, 1)), b2 = float(rng.uni(0, 1 - b1));
+    const SurfaceHit h = triangleSurface(m, 0, b1, b2);
+    ASSERT_EQ(h.shadowLift[0], Vec3(0.0f));
+    ASSERT_EQ(h.shadowLift[1], Vec3(0.0f));
+  }
+  // Radial normals (a convex surface): at the centroid p = (1,1,1)/3 lies 2/3 below each corner's
+  // tangent plane, so p' = p + (2/9)(1,1,1) = (5/9)(1,1,1); nothing moves on the back side.
+  for (const Vec3& p : m.positions) m.normals.push_back(p);
+  SurfaceHit h = triangleSurface(m, 0, 1.0f / 3, 1.0f / 3);
+  EXPECT_LT(test::diffL(h.p + h.shadowLift[0], LV(5, 5, 5) * (1.0L / 9)), 1e-6L);
+  EXPECT_EQ(h.shadowLift[1], Vec3(0.0f));
+  // At a corner p is on that corner's plane: no lift.
+  h = triangleSurface(m, 0, 0.0f, 0.0f);
+  EXPECT_EQ(h.shadowLift[0], Vec3(0.0f));
+  // Normals leaning towards the centre (a bowl seen from inside, ng's side): p lies above every
+  // corner's plane, so the front does not move and the back side is lifted away from ng.
+  const Vec3 c = Vec3(1.0f / 3);
+  m.normals.clear();
+  for (const Vec3& p : m.positions) m.normals.push_back(normalize(h.ng * 2.0f - (p - c)));
+  h = triangleSurface(m, 0, 0.25f, 0.4f);
+  EXPECT_EQ(h.shadowLift[0], Vec3(0.0f));
+  EXPECT_LT(dot(h.shadowLift[1], h.ng), -1e-3f);
+}
+
 TEST(MeshTest, TransformMeshMapsPointsAndNormals) {
   Rng rng(77);
   for (int i = 0; i < 200; ++i) {
