@@ -68,10 +68,7 @@ void liftTowardsSmoothSurface(SurfaceHit& h, const std::array<Vec3, 3>& p, const
 SurfaceHit triangleSurface(const TriangleMesh& mesh, uint32_t prim, float b1, float b2, bool tangents, bool uvs) {
   SurfaceHit h;
   const auto& tri = mesh.indices[prim];
-  // Loaded component by component: a struct copy went through integer registers and the stack
-  // and stalled on store forwarding (GCC 12).
-  const Vec3 p0 = loadSeparately(mesh.positions[tri[0]]), p1 = loadSeparately(mesh.positions[tri[1]]),
-             p2 = loadSeparately(mesh.positions[tri[2]]);
+  const Vec3 p0 = mesh.positions[tri[0]], p1 = mesh.positions[tri[1]], p2 = mesh.positions[tri[2]];
   const float b0 = 1.0f - b1 - b2;
 
   // The hit is rebuilt from the barycentrics (never from o + t d) with pbrt's bound

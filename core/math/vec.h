@@ -62,25 +62,6 @@ inline Vec3 safeNormalize(Vec3 v, Vec3 fallback) {
 }
 inline Vec3 normalize(Vec3 v) { return v / length(v); }
 
-// v read as three separate floats, for a Vec3 read from memory on a hot path. GCC 12 may otherwise
-// copy it through integer registers and the stack, or read (y, z) as one 8-byte load spanning two
-// stores, which waits for both (store-forwarding stalls; perf showed them in triangleSurface and
-// Integrator::shade). The empty asm keeps the three loads apart and costs no instruction.
-inline Vec3 loadSeparately(const Vec3& v) {
-  float x = v.x, y = v.y, z = v.z;
-#if defined(__x86_64__) || defined(__i386__)
-  asm("" : "+x"(x), "+x"(y), "+x"(z));
-#endif
-  return {x, y, z};
-}
-
-// -v when `negate`, else v, bit for bit like the conditional (sign flips are exact), but computed
-// in registers: GCC 12 copies a conditionally chosen Vec3 through memory and stalls on it.
-inline Vec3 negateIf(Vec3 v, bool negate) {
-  const float s = negate ? -1.0f : 1.0f;
-  return {v.x * s, v.y * s, v.z * s};
-}
-
 inline Vec3 reflect(Vec3 wi, Vec3 n) { return 2.0f * dot(wi, n) * n - wi; }  // wi points away
 
 inline float safeSqrt(float x) { return std::sqrt(std::max(0.0f, x)); }

@@ -62,16 +62,15 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
 
   const Material& m = scene_.materials()[scene_.objectMaterials()[target.index]];
   const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;  // only textures read uv
-  // Built in place and referred to by Shading (see there). The loads of its vectors are kept
-  // apart (loadSeparately, core/math/vec.h).
+  // Built in place and referred to by Shading (see there).
   const SurfaceHit surface = embree.surface(rec, ray, m.normalMap >= 0, uvs);
-  const Vec3 ng = loadSeparately(surface.ng);
-  Shading sh(surface, -loadSeparately(ray.d), m);
+  const Vec3 ng = surface.ng;
+  Shading sh(surface, -ray.d, m);
   const bool outside = dot(sh.wo, ng) >= 0.0f;
-  sh.ngF = negateIf(ng, !outside);
-  Vec3 ns = loadSeparately(surface.ns);
+  sh.ngF = outside ? ng : -ng;
+  Vec3 ns = surface.ns;
   if (m.normalMap >= 0 && sh.hit.hasUV) ns = applyNormalMap(sh.hit, scene_.textures()[m.normalMap].eval(sh.hit.uv));
-  sh.nsF = negateIf(ns, !outside);
+  sh.nsF = outside ? ns : -ns;
   if (sh.nsF != sh.ngF) sh.nsF = ensureValidReflection(sh.ngF, sh.wo, sh.nsF);
   setShadowOrigin(sh, outside);
   sh.rho = m.color.texture >= 0 ? scene_.textures()[m.color.texture].eval(sh.hit.uv) : m.color.constant;
@@ -135,13 +134,13 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
         LightSample s;
         const Vec2 u = Light::kDelta ? Vec2(0.5f, 0.5f) : sampler.get2D(lightDimension(dimension, pathId), j, count);
         if (!at.sample(u, s)) continue;
-        const Vec3 wi = loadSeparately(s.wi);  // just stored by sample() (core/math/vec.h)
+        const Vec3 wi = s.wi;
         const float cosS = dot(sh.nsF, wi);
         // Light from behind the geometric surface is cut off, except at a lifted shading point of a
         // smooth mesh, where the shadow ray decides (setShadowOrigin).
         if (cosS <= 0.0f || (dot(sh.ngF, wi) <= 0.0f && !sh.lifted)) continue;
-        const float v = s.atInfinity ? visibilityAlong(sh, wi, stats) : visibilityTo(sh, loadSeparately(s.point), stats);
-        if (v > 0.0f) acc += brdf(wi) * loadSeparately(s.radiance) * (cosS * s.scale * v);
+        const float v = s.atInfinity ? visibilityAlong(sh, wi, stats) : visibilityTo(sh, s.point, stats);
+        if (v > 0.0f) acc += brdf(wi) * s.radiance * (cosS * s.scale * v);
       }
       sum += Light::kDelta ? acc : acc / float(count);
     }
@@ -150,7 +149,7 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
 }
 
 void Integrator::setShadowOrigin(Shading& sh, bool outside) {
-  const Vec3 lift = loadSeparately(sh.hit.shadowLift[outside ? 0 : 1]);
+  const Vec3 lift = sh.hit.shadowLift[outside ? 0 : 1];
   if (lift == Vec3(0.0f)) {  // every shape but a smooth mesh: the hit itself, bit for bit
     sh.shadowP = sh.hit.p;
     sh.shadowPError = sh.hit.pError;

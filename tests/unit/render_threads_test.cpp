@@ -16,6 +16,9 @@ namespace specula {
 namespace {
 
 constexpr unsigned kFtzDaz = _MM_FLUSH_ZERO_ON | _MM_DENORMALS_ZERO_ON;
+// MXCSR's low six bits are sticky status flags (inexact, denormal operand, ...) that any arithmetic
+// the caller does after the render may raise: what must come back is the mode, every other bit.
+constexpr unsigned kStatusFlags = 0x3Fu;
 
 SceneDesc smallScene() {
   SceneDesc s = test::baseScene(64, 48);
@@ -45,7 +48,7 @@ TEST(RenderThreadsTest, FlushToZeroOnRenderThreadsAndRestoredForTheCaller) {
   r.run();
   EXPECT_GT(calls.load(), 0);
   EXPECT_EQ(withFtz.load(), calls.load());
-  EXPECT_EQ(_mm_getcsr(), before) << "the caller's MXCSR must be restored";
+  EXPECT_EQ(_mm_getcsr() & ~kStatusFlags, before & ~kStatusFlags) << "the caller's floating-point mode must be restored";
   // Usually both threads took tiles; on a loaded machine one may have taken them all, so only the
   // upper bound is certain (the speed-up is measured by tests/bench/scaling_bench instead).
   EXPECT_GE(threads.size(), 1u);
