@@ -27,7 +27,7 @@ enum class SamplerType { Random, Stratified, Sobol };
 
 struct RenderSettings {
   int spp = 16;
-  SamplerType sampler = SamplerType::Stratified;
+  SamplerType sampler = SamplerType::Sobol;
   int lightSamples = 1;
   LightSampling lightSampling = LightSampling::SolidAngle;  // an addition to the contract
   int maxDepth = 8;

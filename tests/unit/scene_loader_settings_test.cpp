@@ -31,7 +31,7 @@ TEST(SceneLoaderSettings, AppliesEveryContractDefault) {
   EXPECT_EQ(s.image.exposure, 1.0f);
   EXPECT_EQ(s.image.tonemap, Tonemap::Clamp);
   EXPECT_EQ(s.render.spp, 16);
-  EXPECT_EQ(s.render.sampler, SamplerType::Stratified);
+  EXPECT_EQ(s.render.sampler, SamplerType::Sobol);
   EXPECT_EQ(s.render.lightSamples, 1);
   EXPECT_EQ(s.render.maxDepth, 8);
   EXPECT_EQ(s.render.minWeight, 0.001f);
