@@ -37,6 +37,16 @@ struct LightSample {
   float scale;      // 1 / d^2 (point), 1 (directional), the sampler's weight (area)
   Vec3 point;       // where the shadow ray ends (finite lights)
   bool atInfinity;  // the shadow ray leaves along wi and never ends (directional)
+  // Field by field: assigning a braced temporary made GCC 12 build it on the stack and copy it with
+  // 16-byte loads spanning its 4- and 8-byte stores, which wait for them (perf's stalled loads,
+  // docs/performance.md).
+  void set(Vec3 w, Color r, float sc, Vec3 pt, bool inf) {
+    wi = w;
+    radiance = r;
+    scale = sc;
+    point = pt;
+    atInfinity = inf;
+  }
 };
 
 struct LightSampleSettings {
@@ -74,7 +84,7 @@ struct PointLight {
       const Vec3 toLight = light_.position - p_;
       const float d2 = lengthSquared(toLight);
       if (!(d2 > 0.0f)) return false;
-      s = {toLight / std::sqrt(d2), light_.intensity, 1.0f / d2, light_.position, false};
+      s.set(toLight / std::sqrt(d2), light_.intensity, 1.0f / d2, light_.position, false);
       return true;
     }
 
@@ -97,7 +107,7 @@ struct DirectionalLight {
    public:
     explicit Sampler(const DirectionalLight& light) : light_(light) {}
     bool sample(Vec2, LightSample& s) const {
-      s = {light_.towardLight, light_.irradiance, 1.0f, Vec3(0.0f), true};
+      s.set(light_.towardLight, light_.irradiance, 1.0f, Vec3(0.0f), true);
       return true;
     }
 
@@ -133,7 +143,7 @@ struct AreaLight {
       Vec3 y;
       float w;
       if (!rect_.sample(u, y, w)) return false;
-      s = {safeNormalize(y - p_, Vec3(0.0f)), light_.radiance, w, y, false};
+      s.set(safeNormalize(y - p_, Vec3(0.0f)), light_.radiance, w, y, false);
       return true;
     }
 

@@ -177,12 +177,13 @@ inline float Integrator::visibility(const Ray& ray, float tmax, TraceStats& stat
     ++stats.rays;
     return scene_.embree().occluded(ray, 0.0f, tmax) ? 0.0f : 1.0f;
   }
-  return transmittance(ray, tmax, stats);
+  return transmittance(ray.o, ray.d, tmax, stats);
 }
 
-float Integrator::transmittance(Ray ray, float tmax, TraceStats& stats) const {
+float Integrator::transmittance(Vec3 origin, Vec3 direction, float tmax, TraceStats& stats) const {
   // Shadow rays are not bent: walk the segment surface by surface, multiplying transmit weights.
   const EmbreeScene& embree = scene_.embree();
+  Ray ray{origin, direction};
   const Vec3 target = ray.o + ray.d * tmax;
   float t = 1.0f;
   for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {

@@ -38,7 +38,9 @@ class Integrator {
   float visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const;
   // Fraction of light that passes along the ray for t in [0, tmax].
   float visibility(const Ray& ray, float tmax, TraceStats& stats) const;
-  float transmittance(Ray ray, float tmax, TraceStats& stats) const;
+  // The same through transparent surfaces. The ray comes in registers: as a struct passed in memory
+  // it was read back with wide loads over the caller's narrow stores, which stall (docs/performance.md).
+  float transmittance(Vec3 origin, Vec3 direction, float tmax, TraceStats& stats) const;
 
   const PreparedScene& scene_;
 };
