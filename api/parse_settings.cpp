@@ -59,6 +59,10 @@ void parseRenderSettings(LoadContext& ctx, const JsonNode& node) {
     if (auto v = readEnum<LightSampling>(*n, {{"solid_angle", LightSampling::SolidAngle},
                                               {"area", LightSampling::Area}}))
       render.lightSampling = *v;
+  if (auto n = r.get("direct_estimator"))  // Specula's addition to the contract
+    if (auto v = readEnum<DirectEstimator>(*n, {{"sampled", DirectEstimator::Sampled},
+                                                {"control_variate", DirectEstimator::ControlVariate}}))
+      render.directEstimator = *v;
   if (auto n = r.get("max_depth"))
     if (auto v = readInteger(*n, 0, limits.maxDepth, kLimit)) render.maxDepth = int(*v);
   if (auto n = r.get("min_weight"))

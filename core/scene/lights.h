@@ -12,6 +12,11 @@
 //     bool lit() const;                false: p receives nothing from this light
 //     uint32_t count() const;          samples to draw at p; the estimate is their mean
 //     bool sample(Vec2 u, LightSample&) const;   false: this sample carries no light
+//   static constexpr bool kAnalytic;   the sampler also has
+//     double unshadowedCosine(Vec3 n) const;     the integral over the light's directions of
+//                                      max(0, n . w) dw, in closed form: the unshadowed diffuse
+//                                      light is rho / pi * radiance * that (the control variate
+//                                      of Integrator::direct; docs/numerics.md)
 // The reflected light a sample contributes is brdf(wi) * radiance * (cos_s * scale * visibility),
 // with cos_s the cosine at the shading normal and visibility the fraction of light that reaches
 // p from `point` (or from infinity along wi).
@@ -26,7 +31,9 @@
 
 #include "core/geometry/rectangle.h"
 #include "core/math/type_list.h"
+#include "core/math/dvec.h"
 #include "core/math/vec.h"
+#include "core/shading/lambert_polygon.h"
 #include "core/shading/rectangle_light_sampler.h"
 
 namespace specula {
@@ -73,6 +80,7 @@ struct PointLight {
   using Desc = PointLightDesc;
   static constexpr bool kDelta = true;
   static constexpr bool kSeenByRays = false;
+  static constexpr bool kAnalytic = false;
   Vec3 position;
   Color intensity;
   explicit PointLight(const Desc& d) : position(d.position), intensity(d.intensity) {}
@@ -99,6 +107,7 @@ struct DirectionalLight {
   using Desc = DirectionalLightDesc;
   static constexpr bool kDelta = true;
   static constexpr bool kSeenByRays = false;
+  static constexpr bool kAnalytic = false;
   Vec3 towardLight;  // unit vector against the direction of travel
   Color irradiance;
   explicit DirectionalLight(const Desc& d) : towardLight(-normalize(d.direction)), irradiance(d.irradiance) {}
@@ -121,6 +130,7 @@ struct AreaLight {
   using Desc = AreaLightDesc;
   static constexpr bool kDelta = false;
   static constexpr bool kSeenByRays = true;
+  static constexpr bool kAnalytic = true;
   Rectangle shape;
   Color radiance;
   bool twoSided;
@@ -145,6 +155,13 @@ struct AreaLight {
       if (!rect_.sample(u, y, w)) return false;
       s.set(safeNormalize(y - p_, Vec3(0.0f)), light_.radiance, w, y, false);
       return true;
+    }
+    // Lambert's formula over the parallelogram (clipped to n's hemisphere), in double.
+    double unshadowedCosine(Vec3 n) const {
+      const Rectangle& r = light_.shape;
+      const DVec3 c(r.corner()), u(r.edgeU()), v(r.edgeV());
+      const DVec3 corners[4] = {c, c + u, c + u + v, c + v};
+      return clippedCosineIntegral(corners, 4, DVec3(p_), DVec3(n));
     }
 
    private:

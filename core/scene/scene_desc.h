@@ -25,11 +25,17 @@ struct ImageSettings {
 
 enum class SamplerType { Random, Stratified, Sobol };
 
+// How the diffuse light of area lights is estimated (Integrator::direct): by sampling alone, or as
+// its unshadowed value in closed form plus the sampled light that shadows take away (a control
+// variate; docs/numerics.md, "The unshadowed light in closed form").
+enum class DirectEstimator { Sampled, ControlVariate };
+
 struct RenderSettings {
   int spp = 16;
   SamplerType sampler = SamplerType::Sobol;
   int lightSamples = 1;
   LightSampling lightSampling = LightSampling::SolidAngle;  // an addition to the contract
+  DirectEstimator directEstimator = DirectEstimator::Sampled;  // an addition to the contract
   int maxDepth = 8;
   float minWeight = 0.001f;
   uint64_t seed = 0;

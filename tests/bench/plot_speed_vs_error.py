@@ -40,12 +40,16 @@ def read_specula(path):
             adaptive = row["mode"] == "adaptive"
             solid = row["light_sampling"] == "solid_angle"
             label = ("adaptive " if adaptive else "") + f"{row['sampler']} {row['light_sampling']}"
+            if row.get("direct_estimator") == "control_variate":
+                label += " cv"
             if adaptive:
                 style = dict(color=SAMPLER_COLOURS[row["sampler"]], linestyle=":" if solid else (0, (1, 1, 4, 1)),
                              marker="s" if solid else "D", markersize=4, linewidth=1.6, markerfacecolor="white")
             else:
                 style = dict(color=SAMPLER_COLOURS[row["sampler"]], linestyle="-" if solid else "--",
                              marker="o" if solid else "^", markersize=3.5, linewidth=1.3)
+            if label.endswith(" cv"):  # the control variate: same colour and line, star markers
+                style.update(marker="*", markersize=6)
             curves.setdefault(s, {}).setdefault(label, (style, []))[1].append(
                 (float(row["time_s"]), float(row["rel_rmse"])))
     return curves

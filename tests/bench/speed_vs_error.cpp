@@ -21,7 +21,7 @@
 //
 // Run: ./build-bench/tests/bench/speed_vs_error [--scenes a,b] [--csv FILE] [--ref-dir DIR]
 //        [--reps N] [--threads N] [--max-spp N] [--ref-spp N] [--adaptive-cap N] [--targets LIST]
-//        [--no-adaptive] [--no-adaptive-area] [--rebuild-reference]
+//        [--no-adaptive] [--no-adaptive-area] [--rebuild-reference] [--samplers LIST] [--estimators LIST]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -47,6 +47,7 @@
 namespace fs = std::filesystem;
 using specula::Color;
 using specula::FloatImage;
+using specula::DirectEstimator;
 using specula::LightSampling;
 using specula::SamplerType;
 using specula::SceneDesc;
@@ -79,6 +80,10 @@ struct Options {
   bool adaptive = true;
   bool adaptiveArea = true;  // adaptive with area light sampling too (--no-adaptive-area: solid angle only)
   bool rebuildReference = false;
+  // The direct-light estimators measured (--estimators sampled,control_variate).
+  std::vector<DirectEstimator> estimators{DirectEstimator::Sampled, DirectEstimator::ControlVariate};
+  // The samplers measured (--samplers random,stratified,sobol).
+  std::vector<SamplerType> samplers{SamplerType::Random, SamplerType::Stratified, SamplerType::Sobol};
 };
 
 std::vector<std::string> splitList(const std::string& s) {
@@ -93,7 +98,8 @@ std::vector<std::string> splitList(const std::string& s) {
   std::fprintf(stderr,
                "speed_vs_error: %s\nusage: speed_vs_error [--scenes area_plane,soft_shadows,glass_mirror] "
                "[--csv FILE] [--ref-dir DIR] [--reps N] [--threads N] [--max-spp N] [--ref-spp N] "
-               "[--adaptive-cap N] [--targets 0.2,0.1,...] [--no-adaptive] [--no-adaptive-area] [--rebuild-reference]\n",
+               "[--adaptive-cap N] [--targets 0.2,0.1,...] [--no-adaptive] [--no-adaptive-area] [--rebuild-reference] "
+               "[--samplers random,stratified,sobol] [--estimators sampled,control_variate]\n",
                msg);
   std::exit(2);
 }
@@ -127,6 +133,22 @@ Options parseArgs(int argc, char** argv) {
     } else if (a == "--no-adaptive") o.adaptive = false;
     else if (a == "--no-adaptive-area") o.adaptiveArea = false;
     else if (a == "--rebuild-reference") o.rebuildReference = true;
+    else if (a == "--samplers") {
+      o.samplers.clear();
+      for (const std::string& e : splitList(value())) {
+        if (e == "random") o.samplers.push_back(SamplerType::Random);
+        else if (e == "stratified") o.samplers.push_back(SamplerType::Stratified);
+        else if (e == "sobol") o.samplers.push_back(SamplerType::Sobol);
+        else usage(("unknown sampler " + e).c_str());
+      }
+    } else if (a == "--estimators") {
+      o.estimators.clear();
+      for (const std::string& e : splitList(value())) {
+        if (e == "sampled") o.estimators.push_back(DirectEstimator::Sampled);
+        else if (e == "control_variate") o.estimators.push_back(DirectEstimator::ControlVariate);
+        else usage(("unknown estimator " + e).c_str());
+      }
+    }
     else if (a == "--help" || a == "-h") usage("help");
     else usage(("unknown argument " + a).c_str());
   }
@@ -317,14 +339,22 @@ const char* samplerName(SamplerType s) {
   return s == SamplerType::Random ? "random" : s == SamplerType::Stratified ? "stratified" : "sobol";
 }
 const char* lightName(LightSampling l) { return l == LightSampling::SolidAngle ? "solid_angle" : "area"; }
+const char* estimatorName(DirectEstimator e) { return e == DirectEstimator::Sampled ? "sampled" : "control_variate"; }
 
 // The high-spp reference: two independent halves (seeds 1001 and 1002, never used by the
 // measured renders), averaged; rel RMSE of the average ~ rms(A - B) / 2 / mean.
+// The 512x384 scene's reference takes 4096 spp (its own error ~0.1%, far below the 1% the bench
+// measures to; 16384 would take 20 minutes on two cores); the others o.refSpp.
+int referenceSpp(const std::string& scene, const Options& o) {
+  return scene == "soft_shadows_large" ? std::min(o.refSpp, 4096) : o.refSpp;
+}
+
 void renderReference(BenchScene& s, const fs::path& sceneFile, const Options& o) {
+  const int refSpp = referenceSpp(s.name, o);
   std::ifstream in(sceneFile, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
-  const std::string key = "speed_vs_error reference v1; sobol solid_angle; spp " + std::to_string(o.refSpp) +
+  const std::string key = "speed_vs_error reference v1; sobol solid_angle; spp " + std::to_string(refSpp) +
                           " as two halves seeds 1001 1002; scene fnv1a " + std::to_string(fnv1a(text.str()));
   fs::create_directories(o.refDir);
   const fs::path exr = o.refDir / (s.name + ".exr"), meta = o.refDir / (s.name + ".txt");
@@ -338,16 +368,16 @@ void renderReference(BenchScene& s, const fs::path& sceneFile, const Options& o)
       if (auto img = readExrFloat(exr); img && img->width == s.desc.image.width && img->height == s.desc.image.height) {
         s.refBox = luminanceOf(*img);
         s.refRelError = err;
-        s.refKind = "render, " + std::to_string(o.refSpp) + " spp sobol + solid angle (cached " + exr.string() + ")";
+        s.refKind = "render, " + std::to_string(refSpp) + " spp sobol + solid angle (cached " + exr.string() + ")";
         return;
       }
     }
   }
-  std::fprintf(stderr, "[%s] rendering the reference: %d spp in two halves ...\n", s.name.c_str(), o.refSpp);
+  std::fprintf(stderr, "[%s] rendering the reference: %d spp in two halves ...\n", s.name.c_str(), refSpp);
   SceneDesc d = s.desc;
   d.render.sampler = SamplerType::Sobol;
   d.render.lightSampling = LightSampling::SolidAngle;
-  d.render.spp = o.refSpp / 2;
+  d.render.spp = refSpp / 2;
   d.render.targetError.reset();
   d.render.seed = 1001;
   const RenderResult a = render(d, o.threads);
@@ -363,7 +393,7 @@ void renderReference(BenchScene& s, const fs::path& sceneFile, const Options& o)
   writeExrFloat(exr, avg);
   std::ofstream m(meta);
   m << key << "\n" << s.refRelError << "\n";
-  s.refKind = "render, " + std::to_string(o.refSpp) + " spp sobol + solid angle (" + exr.string() + ")";
+  s.refKind = "render, " + std::to_string(refSpp) + " spp sobol + solid angle (" + exr.string() + ")";
 }
 
 BenchScene loadScene(const std::string& name, const Options& o) {
@@ -392,6 +422,7 @@ struct Config {
   LightSampling light;
   int spp;
   std::optional<float> target;
+  DirectEstimator estimator = DirectEstimator::Sampled;
 };
 
 struct Measurement {
@@ -415,8 +446,9 @@ struct Measurement {
   double medianBuild() const { return medianOf(builds); }
   double medianCpu() const { return medianOf(cpus); }
   std::string label() const {
-    if (config.mode == "adaptive") return std::string("adaptive ") + samplerName(config.sampler) + " " + lightName(config.light);
-    return std::string(samplerName(config.sampler)) + " " + lightName(config.light);
+    const std::string base = std::string(samplerName(config.sampler)) + " " + lightName(config.light) +
+                             (config.estimator == DirectEstimator::ControlVariate ? " cv" : "");
+    return config.mode == "adaptive" ? "adaptive " + base : base;
   }
 };
 
@@ -424,6 +456,7 @@ void measure(Measurement& m, const BenchScene& s, int threads) {
   SceneDesc d = s.desc;
   d.render.sampler = m.config.sampler;
   d.render.lightSampling = m.config.light;
+  d.render.directEstimator = m.config.estimator;
   d.render.spp = m.config.spp;
   d.render.seed = 0;
   d.render.targetError = m.config.target;
@@ -487,19 +520,22 @@ int main(int argc, char** argv) {
     }
   }
 
-  const SamplerType samplers[] = {SamplerType::Random, SamplerType::Stratified, SamplerType::Sobol};
+  const std::vector<SamplerType>& samplers = o.samplers;
   const LightSampling lights[] = {LightSampling::SolidAngle, LightSampling::Area};
   // Per scene, the measurements in a fixed order; all reps interleave over every configuration.
   std::vector<std::vector<Measurement>> all(scenes.size());
   for (size_t si = 0; si < scenes.size(); ++si) {
-    for (SamplerType smp : samplers)
-      for (LightSampling ls : lights)
-        for (int spp = 1; spp <= o.maxSpp; spp *= 2) all[si].emplace_back(Config{"fixed", smp, ls, spp, std::nullopt});
-    if (o.adaptive)
+    for (DirectEstimator est : o.estimators)
       for (SamplerType smp : samplers)
         for (LightSampling ls : lights)
-          if (ls == LightSampling::SolidAngle || o.adaptiveArea)
-            for (float t : o.targets) all[si].emplace_back(Config{"adaptive", smp, ls, o.adaptiveCap, t});
+          for (int spp = 1; spp <= o.maxSpp; spp *= 2)
+            all[si].emplace_back(Config{"fixed", smp, ls, spp, std::nullopt, est});
+    if (o.adaptive)
+      for (DirectEstimator est : o.estimators)
+        for (SamplerType smp : samplers)
+          for (LightSampling ls : lights)
+            if (ls == LightSampling::SolidAngle || o.adaptiveArea)
+              for (float t : o.targets) all[si].emplace_back(Config{"adaptive", smp, ls, o.adaptiveCap, t, est});
     if (scenes[si].opaque)
       for (const char* mode : {"features_normal", "features_all"})
         all[si].emplace_back(Config{mode, SamplerType::Sobol, LightSampling::SolidAngle, 64, std::nullopt});
@@ -522,7 +558,7 @@ int main(int argc, char** argv) {
   std::ofstream csv(o.csv);
   csv << "scene,mode,sampler,light_sampling,spp,target_error,time_s,time_min_s,time_max_s,cpu_s,build_s,samples,"
          "samples_per_pixel,rays,rel_rmse,efficiency,est_rel_error,mean_luminance,reference_rel_error,threads,reps,"
-         "reps_identical\n";
+         "reps_identical,direct_estimator\n";
   for (size_t si = 0; si < scenes.size(); ++si) {
     const BenchScene& s = scenes[si];
     const double pixels = double(s.desc.image.width) * s.desc.image.height;
@@ -530,12 +566,12 @@ int main(int argc, char** argv) {
       char line[1024];
       const auto [mn, mx] = std::minmax_element(m.times.begin(), m.times.end());
       const double t = m.median();
-      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%d,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%lld,%.3f,%llu,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d\n",
+      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%d,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%lld,%.3f,%llu,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,%s\n",
                     s.name.c_str(), m.config.mode.c_str(), samplerName(m.config.sampler), lightName(m.config.light),
                     m.config.spp, m.config.target ? std::to_string(*m.config.target).c_str() : "", t, *mn, *mx,
                     m.medianCpu(), m.medianBuild(), (long long)m.samples, double(m.samples) / pixels, (unsigned long long)m.rays,
                     m.relRmse, 1.0 / (m.relRmse * m.relRmse * t), m.estRelError, m.meanLum, s.refRelError, o.threads,
-                    int(m.times.size()), m.repsIdentical ? 1 : 0);
+                    int(m.times.size()), m.repsIdentical ? 1 : 0, estimatorName(m.config.estimator));
       csv << line;
     }
   }
