@@ -50,16 +50,17 @@ ImageErrorEstimate estimateImageError(const Film& film) {
 
 namespace {
 
-// The luminance below which a pixel is judged by an absolute error: darkFraction x mean L.
-double darkFloor(const FilmMoments& m, double darkFraction) {
+// The image's mean luminance, what adaptive errors are relative to (at least 1e-12: a black
+// image converges at once).
+double imageMean(const FilmMoments& m) {
   double sumMean = 0;
   for (float v : m.mean) sumMean += v;
-  return std::max(darkFraction * sumMean / double(std::max<size_t>(1, m.mean.size())), 1e-12);
+  return std::max(sumMean / double(std::max<size_t>(1, m.mean.size())), 1e-12);
 }
 
-// Pixel (x, y)'s estimated relative standard error: the 5x5 average of (A - B)^2 / 4 over the
-// neighbours with 2 samples or more, over max(L, floorL).
-double windowRelError(const FilmMoments& m, int width, int height, int x, int y, double floorL) {
+// Pixel (x, y)'s estimated standard error over `scale`: the 5x5 average of (A - B)^2 / 4 over the
+// neighbours with 2 samples or more.
+double windowError(const FilmMoments& m, int width, int height, int x, int y, double scale) {
   double err2 = 0;
   int k = 0;
   for (int dy = -kRadius; dy <= kRadius; ++dy)
@@ -71,32 +72,39 @@ double windowRelError(const FilmMoments& m, int width, int height, int x, int y,
       err2 += 0.25 * double(m.halfDiff[j]) * double(m.halfDiff[j]);
       ++k;
     }
-  return std::sqrt(err2 / std::max(1, k)) / std::max(double(m.mean[size_t(y) * width + x]), floorL);
+  return std::sqrt(err2 / std::max(1, k)) / scale;
 }
 
 }  // namespace
 
-size_t markConverged(const FilmMoments& m, int width, int height, double target, uint32_t minSamples,
-                     double darkFraction, std::vector<uint8_t>& active) {
-  const double floorL = darkFloor(m, darkFraction);
-  size_t remaining = 0;
-  for (int y = 0; y < height; ++y) {
+size_t markConverged(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
+                     std::vector<uint8_t>& active) {
+  const double mean = imageMean(m);
+  // Pixels that must go on: active and not yet converged.
+  std::vector<uint8_t> goOn(active.size(), 0);
+  for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const size_t i = size_t(y) * width + x;
-      if (!active[i]) continue;
-      if (m.count[i] < std::max(2u, minSamples) || !(windowRelError(m, width, height, x, y, floorL) < target)) {
-        ++remaining;
-      } else {
-        active[i] = 0;
-      }
+      goOn[i] = active[i] && (m.count[i] < std::max(2u, rule.minSamples) ||
+                              !(windowError(m, width, height, x, y, mean) < rule.target));
     }
-  }
+  // Active: those and their 3x3 neighbourhood.
+  size_t remaining = 0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      bool on = false;
+      for (int yy = std::max(0, y - 1); yy <= std::min(height - 1, y + 1) && !on; ++yy)
+        for (int xx = std::max(0, x - 1); xx <= std::min(width - 1, x + 1) && !on; ++xx)
+          on = goOn[size_t(yy) * width + xx] != 0;
+      active[size_t(y) * width + x] = on;
+      remaining += on;
+    }
   return remaining;
 }
 
 int64_t forecastRemainingSamples(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
                                  const std::vector<uint8_t>& active, const std::vector<uint32_t>& passEnds) {
-  const double floorL = darkFloor(m, rule.darkFraction);
+  const double mean = imageMean(m);
   const uint32_t last = passEnds.empty() ? 0 : passEnds.back();
   int64_t remaining = 0;
   for (int y = 0; y < height; ++y) {
@@ -106,7 +114,7 @@ int64_t forecastRemainingSamples(const FilmMoments& m, int width, int height, co
       const uint32_t n = m.count[i];
       double need = double(last);  // unknown error (fewer than 2 samples): the most it may take
       if (n >= 2) {
-        const double rel = windowRelError(m, width, height, x, y, floorL);
+        const double rel = windowError(m, width, height, x, y, mean);
         need = std::max(double(rule.minSamples), double(n) * (rel / rule.target) * (rel / rule.target));
       }
       // Pixels are judged only at the end of a pass: the first pass end at or after the need.

@@ -29,24 +29,27 @@ ErrorSums tileErrorSums(const Film& film, const TileRect& tile);
 ImageErrorEstimate estimateImageError(const ErrorSums& sums);
 ImageErrorEstimate estimateImageError(const Film& film);  // the whole film
 
-// Adaptive sampling decision: marks pixels whose estimated relative standard error is below
-// `target` as converged (active[i] = 0). The per-pixel error is the 5x5 average of (A - B)^2 / 4
-// (one degree of freedom per pixel is too noisy alone); the relative error divides by
-// max(L, darkFraction x mean L), so black and near-black pixels need an absolute error instead of
-// an impossible relative one. Only pixels with at least minSamples are judged. Returns the number
-// of pixels still active.
-size_t markConverged(const FilmMoments& m, int width, int height, double target, uint32_t minSamples,
-                     double darkFraction, std::vector<uint8_t>& active);
-
-// The adaptive stopping rule of one render, as markConverged applies it.
+// The adaptive stopping rule of one render (Renderer::afterPass; docs/numerics.md, "Adaptive
+// sampling"): no pixel is judged before minSamples; then a pixel stops once its estimated standard
+// error is below target x the image's mean luminance.
 struct AdaptiveRule {
   double target = 0;
   uint32_t minSamples = 0;
-  double darkFraction = 0;
 };
 
+// Adaptive sampling decision. A pixel's error is the 5x5 average of (A - B)^2 / 4 (one degree of
+// freedom per pixel is too noisy alone), over the image's mean luminance: the same absolute error
+// everywhere, which is what lowers the image's relative RMSE fastest, and black pixels need no
+// impossible relative error. A pixel is converged when that is below rule.target and it has
+// rule.minSamples or more; every pixel next to one that is not (its 3x3 neighbourhood) stays or
+// becomes active again, so a penumbra pixel whose first samples all agreed is not left while its
+// neighbours still disagree. Updates `active` (1: sample on) and returns how many are active.
+size_t markConverged(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
+                     std::vector<uint8_t>& active);
+
 // How many more samples the active pixels will take before they converge, from each pixel's
-// estimated error and its decay as 1/sqrt(n): a pixel at relative error e after n samples needs
+// estimated error and its decay as 1/sqrt(n): a pixel at error e (relative to the image's mean
+// luminance, as markConverged has it) after n samples needs
 // about n (e / target)^2, at least minSamples, and stops at the first pass end (passEnds: the
 // cumulative sample counts at which pixels are judged, ascending, the last being spp) at or after
 // that. A pixel with fewer than 2 samples is assumed to take them all.

@@ -209,10 +209,12 @@ bool Renderer::estimateAfter(size_t pass) const {
 
 namespace {
 
-// Adaptive sampling: a floor of samples before any pixel is judged, and near-black pixels are
-// judged against a tenth of the image's mean luminance.
+// Adaptive sampling: 8 samples (4 per replicate) before any pixel is judged. Measured on
+// tests/bench/scenes/soft_shadows_large.json (docs/bench/README.md): 16 spent most of the time
+// where nothing was left to learn, 4 judged on estimates too noisy to stop on.
+constexpr uint32_t kAdaptiveFloor = 8;
 AdaptiveRule adaptiveRule(const RenderSettings& rs) {
-  return {*rs.targetError, std::min<uint32_t>(uint32_t(rs.spp), 16u), 0.1};
+  return {*rs.targetError, std::min<uint32_t>(uint32_t(rs.spp), kAdaptiveFloor)};
 }
 
 }  // namespace
@@ -237,7 +239,7 @@ bool Renderer::afterPass(size_t pass, uint32_t samplesSoFar) {
   const FilmMoments m = film_.moments();
   size_t remaining = active_.size();
   if (judge) {
-    remaining = markConverged(m, film_.width(), film_.height(), rule.target, rule.minSamples, rule.darkFraction, active_);
+    remaining = markConverged(m, film_.width(), film_.height(), rule, active_);
     samplesPlanned_ = samplesDone_.load() + int64_t(remaining) * (rs.spp - int64_t(samplesSoFar));
   }
   if (options_.onProgress) {

@@ -11,12 +11,18 @@
 namespace specula {
 namespace {
 
-SceneDesc softShadowScene() {
-  SceneDesc s = test::baseScene(48, 36);
-  s.camera.position = {0, 2.5f, 6};
-  s.camera.lookAt = {0, 0.7f, 0};
+// A w x h image seen from `position` towards `lookAt`, y up, 45 degrees vertical field of view.
+SceneDesc view(int w, int h, Vec3 position, Vec3 lookAt) {
+  SceneDesc s = test::baseScene(w, h);
+  s.camera.position = position;
+  s.camera.lookAt = lookAt;
   s.camera.up = {0, 1, 0};
   s.camera.fovDeg = 45;
+  return s;
+}
+
+SceneDesc softShadowScene() {
+  SceneDesc s = view(48, 36, {0, 2.5f, 6}, {0, 0.7f, 0});
   const int floor = test::addMaterial(s, test::diffuse(0.7f));
   test::addPlane(s, {0, 0, 0}, {0, 1, 0}, floor);
   test::addSphere(s, {-1.1f, 0.8f, 0}, 0.8f, test::addMaterial(s, test::diffuse(0.5f)));
@@ -74,7 +80,7 @@ TEST(ErrorEstimateTest, AdaptiveRendersReachTheirTargetWithFewerSamplesAndReport
   for (SamplerType type : {SamplerType::Random, SamplerType::Stratified, SamplerType::Sobol}) {
     for (float target : {0.1f, 0.05f, 0.02f}) {
       SceneDesc d = softShadowScene();
-      d.render.spp = 512;
+      d.render.spp = 2048;
       d.render.sampler = type;
       d.render.targetError = target;
       const test::RenderResult r = test::render(d);
@@ -83,13 +89,55 @@ TEST(ErrorEstimateTest, AdaptiveRendersReachTheirTargetWithFewerSamplesAndReport
       SCOPED_TRACE("sampler " + std::to_string(int(type)) + " target " + std::to_string(target) + ": estimate " +
                    std::to_string(est) + " true " + std::to_string(truth) + " samples/pixel " +
                    std::to_string(double(r.stats.samples) / (48 * 36)));
-      EXPECT_LT(r.stats.samples, int64_t(48) * 36 * 512 / 2) << "adaptive should stop most pixels early";
+      EXPECT_LT(r.stats.samples, int64_t(48) * 36 * 2048 / 2) << "adaptive should stop most pixels early";
       EXPECT_GT(est, truth / 1.5);
       EXPECT_LT(est, truth * 1.5);
-      // The target is per pixel (relative to max(L, 0.1 mean L)); the image's relative RMSE, which
-      // weights bright and dark pixels differently, lands near it: measured 1.0-1.6x here.
-      EXPECT_LT(truth, 2.0 * target);
+      // The target is each pixel's error relative to the image's mean luminance, so the image's
+      // relative RMSE is at most about the target (below it where pixels stopped below it).
+      EXPECT_LT(truth, 1.3 * target);
     }
+  }
+}
+
+// Two small spheres on a floor under a square light, most of the image fully lit: the noise is in
+// the penumbrae and along the silhouettes, where adaptive sampling exists for (a small version of
+// tests/bench/scenes/soft_shadows_large.json).
+SceneDesc mostlyLitScene() {
+  SceneDesc s = view(96, 72, {0, 5, 8}, {0, 0.4f, 0});
+  test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, test::diffuse(0.7f)));
+  test::addSphere(s, {-1.1f, 0.7f, 0}, 0.7f, test::addMaterial(s, test::diffuse(0.6f)));
+  test::addSphere(s, {1.0f, 0.5f, 0.5f}, 0.5f, test::addMaterial(s, test::diffuse(0.5f)));
+  AreaLightDesc a = test::areaLight({-1, 4, -1}, {2, 0, 0}, {0, 0, 2}, Color(8.0f));
+  a.visible = false;
+  s.lights.push_back(a);
+  return s;
+}
+
+TEST(ErrorEstimateTest, AdaptiveBeatsUniformSamplingWhereTheNoiseIsLocal) {
+  SceneDesc refDesc = mostlyLitScene();
+  refDesc.render.spp = 1024;
+  refDesc.render.seed = 999;
+  const FloatImage ref = test::render(refDesc).image;
+  const int64_t pixels = 96 * 72;
+  for (float target : {0.1f, 0.04f}) {
+    SceneDesc d = mostlyLitScene();
+    d.render.spp = 512;
+    d.render.targetError = target;
+    const test::RenderResult r = test::render(d);
+    const double truth = trueRelativeRmse(r.image, ref);
+    // Uniform sampling with as many samples in all (rounded up).
+    SceneDesc f = mostlyLitScene();
+    f.render.spp = int((r.stats.samples + pixels - 1) / pixels);
+    const double fixedTruth = trueRelativeRmse(test::render(f).image, ref);
+    SCOPED_TRACE("target " + std::to_string(target) + ": adaptive " + std::to_string(truth) + " (estimate " +
+                 std::to_string(r.stats.estimatedRelError) + "), fixed " + std::to_string(f.render.spp) +
+                 " spp " + std::to_string(fixedTruth));
+    EXPECT_LT(truth, 0.75 * fixedTruth);
+    EXPECT_GT(r.stats.estimatedRelError, truth / 1.3);
+    EXPECT_LT(r.stats.estimatedRelError, truth * 1.3);
+    RecordProperty("target_" + std::to_string(target), "adaptive " + std::to_string(truth) + " fixed " +
+                                                          std::to_string(fixedTruth) + " at " +
+                                                          std::to_string(f.render.spp) + " spp");
   }
 }
 

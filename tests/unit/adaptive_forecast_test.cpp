@@ -20,22 +20,22 @@ TEST(AdaptiveForecastTest, EachPixelNeedsNTimesTheErrorRatioSquared) {
   // e = 0.1 after 4 samples, target 0.05: 4 x 4 = 16 samples, 12 more per pixel.
   const FilmMoments m = uniform(8, 4, 4, 0.2f);
   std::vector<uint8_t> active(32, 1);
-  EXPECT_EQ(forecastRemainingSamples(m, 8, 4, {0.05, 16, 0.1}, active, kPassEnds), 32 * 12);
+  EXPECT_EQ(forecastRemainingSamples(m, 8, 4, {0.05, 16}, active, kPassEnds), 32 * 12);
   // Target 0.04: 4 x 6.25 = 25 samples, judged at 32: 28 more per pixel.
-  EXPECT_EQ(forecastRemainingSamples(m, 8, 4, {0.04, 16, 0.1}, active, kPassEnds), 32 * 28);
+  EXPECT_EQ(forecastRemainingSamples(m, 8, 4, {0.04, 16}, active, kPassEnds), 32 * 28);
   // Converged pixels take nothing more.
   active[0] = active[5] = 0;
-  EXPECT_EQ(forecastRemainingSamples(m, 8, 4, {0.04, 16, 0.1}, active, kPassEnds), 30 * 28);
+  EXPECT_EQ(forecastRemainingSamples(m, 8, 4, {0.04, 16}, active, kPassEnds), 30 * 28);
 }
 
 TEST(AdaptiveForecastTest, BoundedByTheFloorAndBySpp) {
   std::vector<uint8_t> active(16, 1);
   // Already below the target after 2 samples: still the floor of 16.
-  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 2, 0.01f), 4, 4, {0.05, 16, 0.1}, active, kPassEnds), 16 * 14);
+  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 2, 0.01f), 4, 4, {0.05, 16}, active, kPassEnds), 16 * 14);
   // Far above it: spp (64) at most.
-  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 8, 1.0f), 4, 4, {0.01, 16, 0.1}, active, kPassEnds), 16 * 56);
+  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 8, 1.0f), 4, 4, {0.01, 16}, active, kPassEnds), 16 * 56);
   // One sample: the error is unknown, the pixel is assumed to take them all.
-  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 1, 0.0f), 4, 4, {0.05, 16, 0.1}, active, kPassEnds), 16 * 63);
+  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 1, 0.0f), 4, 4, {0.05, 16}, active, kPassEnds), 16 * 63);
 }
 
 }  // namespace
