@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Plots docs/bench/speed_vs_error.csv (from speed_vs_error) as relative RMSE against wall time,
 log-log, one panel per scene, one line per configuration; Mitsuba's curves from
-docs/bench/mitsuba_soft_shadows.csv join the soft-shadow panel when that file exists.
+docs/bench/mitsuba_soft_shadows.csv and mitsuba_soft_shadows_large.csv give one more panel per
+scene, beside Specula's sobol curves from the same run_mitsuba_comparison.sh run.
 
 Needs matplotlib (not run by CI):
   python3 -m venv /tmp/mitsuba-venv && /tmp/mitsuba-venv/bin/pip install matplotlib
@@ -26,6 +27,7 @@ TITLES = {
     "area_plane": "area_plane: unoccluded area light over a diffuse plane\n(reference: closed form)",
     "soft_shadows": "soft_shadows: spheres on a floor under an area light\n(reference: 16384 spp render)",
     "glass_mirror": "glass_mirror: Fresnel glass sphere, mirror, area light\n(reference: 16384 spp render)",
+    "soft_shadows_large": "soft_shadows_large: two spheres on a floor, 512x384, mostly lit\n(reference: 4096 spp render)",
 }
 
 
@@ -58,18 +60,21 @@ def read_specula(path):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--csv", default=os.path.join(ROOT, "docs/bench/speed_vs_error.csv"))
-    ap.add_argument("--mitsuba-csv", default=os.path.join(ROOT, "docs/bench/mitsuba_soft_shadows.csv"))
-    ap.add_argument("--specula-comparison-csv",
-                    default=os.path.join(ROOT, "docs/bench/mitsuba_comparison_specula.csv"))
+    ap.add_argument("--mitsuba-csv", nargs="*",
+                    default=[os.path.join(ROOT, "docs/bench", f) for f in
+                             ("mitsuba_soft_shadows.csv", "mitsuba_soft_shadows_large.csv")])
+    ap.add_argument("--specula-comparison-csv", nargs="*",
+                    default=[os.path.join(ROOT, "docs/bench", f) for f in
+                             ("mitsuba_comparison_specula.csv", "mitsuba_comparison_specula_large.csv")])
     ap.add_argument("--out", default=os.path.join(ROOT, "docs/bench/speed_vs_error.png"))
     args = ap.parse_args()
 
     curves = read_specula(args.csv)
     scenes = list(curves)
     mitsuba = {}
-    if os.path.exists(args.mitsuba_csv):
-        mcol = {"independent": "black", "stratified": "dimgray", "multijitter": "tab:purple", "ldsampler": "tab:brown"}
-        with open(args.mitsuba_csv) as f:
+    mcol = {"independent": "black", "stratified": "dimgray", "multijitter": "tab:purple", "ldsampler": "tab:brown"}
+    for path in (p for p in args.mitsuba_csv if os.path.exists(p)):
+        with open(path) as f:
             for row in csv.DictReader(f):
                 label = f"Mitsuba {row['sampler']} {row['integrator']}"
                 style = dict(color=mcol.get(row["sampler"], "black"),
@@ -79,7 +84,9 @@ def main():
                     (float(row["time_s"]), float(row["rel_rmse"])))
 
     # Specula's curves for the Mitsuba panel: from the same run_mitsuba_comparison.sh run when there.
-    same_run = read_specula(args.specula_comparison_csv) if os.path.exists(args.specula_comparison_csv) else {}
+    same_run = {}
+    for path in (p for p in args.specula_comparison_csv if os.path.exists(p)):
+        same_run.update(read_specula(path))
     panels = [(s, TITLES.get(s, s), curves[s]) for s in scenes]
     for s, m in mitsuba.items():
         if s in curves:  # Specula's sobol curves against every Mitsuba configuration
@@ -101,15 +108,16 @@ def main():
                         textcoords="offset points", va="center", fontsize=8, color="0.35")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("wall time per image, s (median of 3; 2 threads; 160x120)")
+        ax.set_xlabel("wall time per image, s (median of 3; 2 threads)")
         ax.set_ylabel("relative RMSE of luminance")
         ax.set_title(title, fontsize=10)
         ax.grid(True, which="major", alpha=0.35)
         ax.grid(True, which="minor", alpha=0.12)
         ax.legend(fontsize=7, loc="lower left", ncol=2 if len(lines) > 8 else 1, framealpha=0.85)
-    fig.suptitle("Error against time. Fixed: spp 1, 2, 4 ... 256 along each line; "
-                 "adaptive: target_error 0.2 ... 0.01, at most 1024 spp", fontsize=11)
-    fig.tight_layout()
+    fig.suptitle("Error against time. Fixed: spp 1, 2, 4 ... 128 along each line; "
+                 "adaptive: target_error 0.2 ... 0.01, at most 1024 spp; cv: the control variate (star markers)",
+                 fontsize=11)
+    fig.tight_layout(rect=(0, 0, 1, 0.975))  # room for the suptitle
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100)
     # A 256-colour palette keeps the committed PNG small; the plot has few colours.

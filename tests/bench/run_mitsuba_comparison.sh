@@ -24,7 +24,7 @@ case "$SCENE" in
     MITSUBA_ARGS=() ;;
   soft_shadows_large)
     SPECULA_CSV=docs/bench/mitsuba_comparison_specula_large.csv
-    SPECULA_ARGS=(--samplers sobol --estimators sampled --max-spp 128 --targets 0.2,0.1,0.05,0.03,0.02,0.014,0.01)
+    SPECULA_ARGS=(--samplers sobol --estimators sampled --max-spp 128)
     MITSUBA_ARGS=(--samplers independent,multijitter --max-spp 128 --validate-spp 1024) ;;
   *) echo "run_mitsuba_comparison: unknown SCENE $SCENE" >&2; exit 2 ;;
 esac

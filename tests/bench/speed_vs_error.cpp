@@ -76,7 +76,7 @@ struct Options {
   int maxSpp = 256;
   int refSpp = 16384;
   int adaptiveCap = 1024;
-  std::vector<float> targets{0.2f, 0.1f, 0.05f, 0.02f, 0.01f};
+  std::vector<float> targets{0.2f, 0.1f, 0.05f, 0.03f, 0.02f, 0.014f, 0.01f};
   bool adaptive = true;
   bool adaptiveArea = true;  // adaptive with area light sampling too (--no-adaptive-area: solid angle only)
   bool rebuildReference = false;
@@ -283,8 +283,11 @@ struct CameraD {
 std::vector<double> closedFormAreaPlane(const SceneDesc& desc, bool box) {
   const auto& plane = std::get<specula::PlaneDesc>(desc.objects.at(0).shape);
   const auto& light = std::get<specula::AreaLightDesc>(desc.lights.at(0));
-  if (plane.point.y != 0 || plane.normal.x != 0 || plane.normal.z != 0 || plane.normal.y <= 0)
-    throw std::runtime_error("area_plane: the closed form expects the plane y = 0 with normal +y");
+  // Positions in a loaded SceneDesc are relative to the camera (docs/numerics.md): the plane is
+  // y = h there, h its point's y.
+  if (plane.normal.x != 0 || plane.normal.z != 0 || plane.normal.y <= 0)
+    throw std::runtime_error("area_plane: the closed form expects a plane with normal +y");
+  const double h = plane.point.y;
   const Color rho = desc.materials.at(size_t(desc.objects[0].material)).color.constant;
   const std::vector<D3> poly{toD3(light.corner), toD3(light.corner + light.edgeU),
                              toD3(light.corner + light.edgeU + light.edgeV), toD3(light.corner + light.edgeV)};
@@ -297,8 +300,8 @@ std::vector<double> closedFormAreaPlane(const SceneDesc& desc, bool box) {
                                0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
   auto radianceAt = [&](double px, double py) {
     const D3 d = cam.dir(px, py);
-    if (d.y >= 0) return double(specula::luminance(desc.background));
-    const D3 x = cam.o + d * (-cam.o.y / d.y);
+    if ((h - cam.o.y) * d.y <= 0) return double(specula::luminance(desc.background));
+    const D3 x = cam.o + d * ((h - cam.o.y) / d.y);
     return rhoLum / M_PI * polygonIrradiance(x, {0, 1, 0}, poly, Lrad);
   };
   std::vector<double> lum(size_t(cam.w) * cam.h);
@@ -585,9 +588,9 @@ int main(int argc, char** argv) {
     std::printf("\n== %s ==  reference: %s", s.name.c_str(), s.refKind.c_str());
     if (s.refRelError > 0) std::printf("; its own rel RMSE ~ %.4f", s.refRelError);
     std::printf("\n");
-    std::printf("| %-31s | %11s | %11s | %11s | %11s | %11s | %9s | %11s |\n", "configuration", "wall to 5%",
+    std::printf("| %-34s | %11s | %11s | %11s | %11s | %11s | %9s | %11s |\n", "configuration", "wall to 5%",
                 "wall to 2%", "wall to 1%", "CPU to 5%", "CPU to 1%", "err @ max", "1/(err^2 t)");
-    std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(33, '-').c_str(), std::string(13, '-').c_str(),
+    std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(36, '-').c_str(), std::string(13, '-').c_str(),
                 std::string(13, '-').c_str(), std::string(13, '-').c_str(), std::string(13, '-').c_str(),
                 std::string(13, '-').c_str(), std::string(11, '-').c_str(), std::string(13, '-').c_str());
     std::map<std::string, std::vector<const Measurement*>> curves;
@@ -603,7 +606,7 @@ int main(int argc, char** argv) {
       const Measurement* last = curve.back();
       double bestEff = 0;
       for (const Measurement* m : curve) bestEff = std::max(bestEff, 1.0 / (m->relRmse * m->relRmse * m->median()));
-      std::printf("| %-31s | %11s | %11s | %11s | %11s | %11s | %9.4f | %11.4g |\n", label.c_str(),
+      std::printf("| %-34s | %11s | %11s | %11s | %11s | %11s | %9.4f | %11.4g |\n", label.c_str(),
                   fmtTime(timeToReach(curve, 0.05)).c_str(), fmtTime(timeToReach(curve, 0.02)).c_str(),
                   fmtTime(timeToReach(curve, 0.01)).c_str(), fmtTime(timeToReach(curve, 0.05, true)).c_str(),
                   fmtTime(timeToReach(curve, 0.01, true)).c_str(), last->relRmse, bestEff);
