@@ -33,12 +33,11 @@ std::vector<uint32_t> passSizes(uint32_t spp) {
 // singularity, tests/robustness/finite_pixels_test); 1e30 is also the loader's cap on every
 // colour, and 2^16 samples of it still sum finitely in the film. Samples are negative only under
 // the control variate (direct_estimator, where a sample takes away more unshadowed light than the
-// closed form adds); they are kept, so that the pixel's mean stays unbiased. NaN fails both tests
-// and becomes 0 (no known source left: a last line of defence).
+// closed form adds); they are kept, so that the pixel's mean stays unbiased. NaN is not equal to
+// itself and becomes 0 (no known source left: a last line of defence).
 constexpr float kMaxSampleRadiance = 1e30f;
 Color finiteSample(Color c) {
-  for (int i = 0; i < 3; ++i)
-    c[i] = c[i] >= 0.0f ? std::min(c[i], kMaxSampleRadiance) : (c[i] < 0.0f ? std::max(c[i], -kMaxSampleRadiance) : 0.0f);
+  for (int i = 0; i < 3; ++i) c[i] = c[i] == c[i] ? std::clamp(c[i], -kMaxSampleRadiance, kMaxSampleRadiance) : 0.0f;
   return c;
 }
 

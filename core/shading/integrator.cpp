@@ -134,9 +134,9 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
       // The control variate: every sample's unshadowed diffuse light is taken away again (also
       // where the cut below drops the sample, so that what is taken away is an unbiased estimate
       // of the closed form added after the loop).
-      [[maybe_unused]] const bool analytic = Light::kAnalytic && controlVariate;
+      const bool analytic = Light::kAnalytic && controlVariate;
       Color acc(0.0f);
-      float unshadowed = 0.0f;  // sum of cos_s * scale over the samples, for the control variate
+      float unshadowed = 0.0f;  // sum of cos_s * scale over the samples, when analytic
       for (uint32_t j = 0; j < count; ++j) {
         LightSample s;
         const Vec2 u = Light::kDelta ? Vec2(0.5f, 0.5f) : sampler.get2D(lightDimension(dimension, pathId), j, count);
@@ -144,19 +144,15 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
         const Vec3 wi = s.wi;
         const float cosS = dot(sh.nsF, wi);
         if (cosS <= 0.0f) continue;
-        if constexpr (Light::kAnalytic) unshadowed += cosS * s.scale;
+        if (analytic) unshadowed += cosS * s.scale;
         // Light from behind the geometric surface is cut off, except at a lifted shading point of a
         // smooth mesh, where the shadow ray decides (setShadowOrigin).
         if (dot(sh.ngF, wi) <= 0.0f && !sh.lifted) continue;
         const float v = s.atInfinity ? visibilityAlong(sh, wi, stats) : visibilityTo(sh, s.point, stats);
         if (v > 0.0f) acc += brdf(wi) * s.radiance * (cosS * s.scale * v);
       }
-      if constexpr (Light::kAnalytic) {
-        if (analytic) {
-          const float closedForm = float(at.unshadowedCosine(sh.nsF));
-          acc += diffuse * light.radiance * (closedForm * float(count) - unshadowed);
-        }
-      }
+      if constexpr (Light::kAnalytic)  // only these samplers have the closed form
+        if (analytic) acc += diffuse * light.radiance * (float(at.unshadowedCosine(sh.nsF)) * float(count) - unshadowed);
       sum += Light::kDelta ? acc : acc / float(count);
     }
   });

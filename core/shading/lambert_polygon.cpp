@@ -8,9 +8,10 @@ double clippedCosineIntegral(const DVec3* corners, int count, DVec3 x, DVec3 n) 
   // Corners relative to x, clipped against n . u >= 0 (Sutherland-Hodgman against one plane: a
   // convex polygon of k corners gives at most k + 1).
   constexpr int kMax = 9;
+  if (count > kMax - 1) return 0;  // beyond the header's limit of 8 corners
   DVec3 u[kMax];
   int m = 0;
-  for (int i = 0; i < count && count <= kMax - 1; ++i) {
+  for (int i = 0; i < count; ++i) {
     const DVec3 a = corners[i] - x, b = corners[(i + 1) % count] - x;
     const double ha = dot(n, a), hb = dot(n, b);
     if (ha >= 0) u[m++] = a;
