@@ -61,7 +61,8 @@ void parseRenderSettings(LoadContext& ctx, const JsonNode& node) {
       render.lightSampling = *v;
   if (auto n = r.get("direct_estimator"))  // Specula's addition to the contract
     if (auto v = readEnum<DirectEstimator>(*n, {{"sampled", DirectEstimator::Sampled},
-                                                {"control_variate", DirectEstimator::ControlVariate}}))
+                                                {"control_variate", DirectEstimator::ControlVariate},
+                                                {"ratio", DirectEstimator::Ratio}}))
       render.directEstimator = *v;
   if (auto n = r.get("max_depth"))
     if (auto v = readInteger(*n, 0, limits.maxDepth, kLimit)) render.maxDepth = int(*v);

@@ -5,24 +5,29 @@
 
 namespace specula {
 
-Film::Film(int width, int height, int tileSize)
+Film::Film(int width, int height, int tileSize, bool ratio)
     : width_(width),
       height_(height),
       tile_(std::max(1, tileSize)),
       tilesX_((width + tile_ - 1) / tile_),
       tileArea_(size_t(tile_) * size_t(tile_)),
       pixels_(size_t(tilesX_) * size_t((height + tile_ - 1) / tile_) * tileArea_) {
+  if (ratio) ratio_.resize(pixels_.size());
   // Pixel is 20 bytes: a block of tileArea_ pixels starts on a cache line when tileArea_ * 20 is
   // a multiple of 64 (tile sizes divisible by 4); other sizes still work, merely share lines.
   for (int y = 0; y < height; y += tile_)
     for (int x = 0; x < width; x += tile_) tiles_.push_back({x, y, std::min(x + tile_, width), std::min(y + tile_, height)});
 }
 
-void Film::addTile(const TileRect& tile, const Color* sums, const float* lumOdd, const uint32_t* samples) {
+void Film::addTile(const TileRect& tile, const Color* sums, const float* lumOdd, const uint32_t* samples,
+                   const RatioSums* ratio) {
   if (tile.x0 % tile_ != 0 || tile.y0 % tile_ != 0 || tile.x1 - tile.x0 > tile_ || tile.y1 - tile.y0 > tile_)
     throw std::invalid_argument("Film::addTile: the tile is not one of the film's grid");
+  if (bool(ratio) != hasRatio())
+    throw std::invalid_argument("Film::addTile: ratio sums are given exactly when the film keeps them");
   std::shared_lock<std::shared_mutex> lock(mutex_);
   Pixel* block = &pixels_[blockIndex(tile.x0, tile.y0)];
+  RatioSums* ratioBlock = ratio ? &ratio_[blockIndex(tile.x0, tile.y0)] : nullptr;
   const int w = tile.x1 - tile.x0;
   for (int y = 0; y < tile.y1 - tile.y0; ++y) {
     Pixel* row = block + size_t(y) * tile_;
@@ -32,6 +37,7 @@ void Film::addTile(const TileRect& tile, const Color* sums, const float* lumOdd,
       row[x].sum += sums[j];
       row[x].lumOdd += lumOdd[j];
       row[x].count += samples[j];
+      if (ratio) ratioBlock[size_t(y) * tile_ + x] += ratio[j];
     }
   }
 }
@@ -40,8 +46,8 @@ FloatImage Film::image() const {
   std::unique_lock<std::shared_mutex> lock(mutex_);
   FloatImage img(width_, height_);
   for (const TileRect& t : tiles_)
-    visit(t, [&](int x, int y, const Pixel& p) {
-      if (p.count > 0) img.set(x, y, p.sum / float(p.count));
+    visit(t, [&](int x, int y, size_t i) {
+      if (pixels_[i].count > 0) img.set(x, y, total(i) / float(pixels_[i].count));
     });
   return img;
 }
@@ -74,7 +80,7 @@ void checkInside(const TileRect& r, int width, int height, const char* what) {
 }
 }  // namespace
 
-void Film::readPixels(const TileRect& r, Color* sums, float* lumOdd, uint32_t* counts) const {
+void Film::readPixels(const TileRect& r, Color* sums, float* lumOdd, uint32_t* counts, RatioSums* ratio) const {
   checkInside(r, width_, height_, "Film::readPixels");
   std::unique_lock<std::shared_mutex> lock(mutex_);
   const size_t w = size_t(r.x1 - r.x0);
@@ -85,12 +91,15 @@ void Film::readPixels(const TileRect& r, Color* sums, float* lumOdd, uint32_t* c
       sums[j] = p.sum;
       lumOdd[j] = p.lumOdd;
       counts[j] = p.count;
+      if (ratio) ratio[j] = ratio_.empty() ? RatioSums{} : ratio_[index(x, y)];
     }
 }
 
-void Film::writePixels(const TileRect& r, const Color* sums, const float* lumOdd, const uint32_t* counts) {
+void Film::writePixels(const TileRect& r, const Color* sums, const float* lumOdd, const uint32_t* counts,
+                       const RatioSums* ratio) {
   checkInside(r, width_, height_, "Film::writePixels");
   std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (ratio && ratio_.empty()) ratio_.resize(pixels_.size());  // readers are locked out
   const size_t w = size_t(r.x1 - r.x0);
   for (int y = r.y0; y < r.y1; ++y)
     for (int x = r.x0; x < r.x1; ++x) {
@@ -99,6 +108,7 @@ void Film::writePixels(const TileRect& r, const Color* sums, const float* lumOdd
       p.sum = sums[j];
       p.lumOdd = lumOdd[j];
       p.count = counts[j];
+      if (!ratio_.empty()) ratio_[index(x, y)] = ratio ? ratio[j] : RatioSums{};
     }
 }
 

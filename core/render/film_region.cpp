@@ -8,9 +8,10 @@ namespace specula {
 namespace {
 
 constexpr unsigned char kMagic[4] = {'S', 'P', 'F', 'R'};
-constexpr uint32_t kFormat = 1;
+constexpr uint32_t kPlainFormat = 1, kRatioFormat = 2;
 constexpr size_t kHeaderBytes = 4 + 4 + 4 * 4;
 constexpr size_t kPixelBytes = 5 * 4;
+constexpr size_t kRatioBytes = 8 * 4;  // format 2's addition per pixel
 // A region is at most as large as the loader lets an image be (2^26 pixels).
 constexpr int64_t kMaxArea = int64_t(1) << 26;
 
@@ -32,6 +33,13 @@ float getFloat(const unsigned char* p) {
   return f;
 }
 
+void checkSizes(const FilmRegion& region, const char* what) {
+  const size_t n = size_t(region.rect.area());
+  if (region.sums.size() != n || region.lumOdd.size() != n || region.counts.size() != n ||
+      (!region.ratio.empty() && region.ratio.size() != n))
+    throw std::invalid_argument(std::string(what) + ": the pixel arrays do not match the rectangle");
+}
+
 }  // namespace
 
 FilmRegion extractRegion(const Film& film, const TileRect& rect) {
@@ -41,30 +49,35 @@ FilmRegion extractRegion(const Film& film, const TileRect& rect) {
   r.sums.resize(n);
   r.lumOdd.resize(n);
   r.counts.resize(n);
-  film.readPixels(rect, r.sums.data(), r.lumOdd.data(), r.counts.data());
+  if (film.hasRatio()) r.ratio.resize(n);
+  film.readPixels(rect, r.sums.data(), r.lumOdd.data(), r.counts.data(), r.ratio.empty() ? nullptr : r.ratio.data());
   return r;
 }
 
 void storeRegion(Film& film, const FilmRegion& region) {
-  const size_t n = size_t(region.rect.area());
-  if (region.sums.size() != n || region.lumOdd.size() != n || region.counts.size() != n)
-    throw std::invalid_argument("storeRegion: the pixel arrays do not match the rectangle");
-  film.writePixels(region.rect, region.sums.data(), region.lumOdd.data(), region.counts.data());
+  checkSizes(region, "storeRegion");
+  film.writePixels(region.rect, region.sums.data(), region.lumOdd.data(), region.counts.data(),
+                   region.ratio.empty() ? nullptr : region.ratio.data());
 }
 
 std::vector<unsigned char> encodeFilmRegion(const FilmRegion& region) {
+  checkSizes(region, "encodeFilmRegion");
   const size_t n = size_t(region.rect.area());
-  if (region.sums.size() != n || region.lumOdd.size() != n || region.counts.size() != n)
-    throw std::invalid_argument("encodeFilmRegion: the pixel arrays do not match the rectangle");
+  const bool ratio = !region.ratio.empty();
   std::vector<unsigned char> out;
-  out.reserve(kHeaderBytes + n * kPixelBytes);
+  out.reserve(kHeaderBytes + n * (kPixelBytes + (ratio ? kRatioBytes : 0)));
   for (unsigned char c : kMagic) out.push_back(c);
-  put32(out, kFormat);
+  put32(out, ratio ? kRatioFormat : kPlainFormat);
   for (int v : {region.rect.x0, region.rect.y0, region.rect.x1, region.rect.y1}) put32(out, uint32_t(v));
   for (size_t i = 0; i < n; ++i) {
     for (int c = 0; c < 3; ++c) putFloat(out, region.sums[i][c]);
     putFloat(out, region.lumOdd[i]);
     put32(out, region.counts[i]);
+    if (!ratio) continue;
+    const RatioSums& q = region.ratio[i];
+    for (float f : {q.shadowed.x, q.shadowed.y, q.shadowed.z, q.unshadowed, q.analytic, q.shadowedLumOdd,
+                    q.unshadowedOdd, q.analyticOdd})
+      putFloat(out, f);
   }
   return out;
 }
@@ -72,9 +85,12 @@ std::vector<unsigned char> encodeFilmRegion(const FilmRegion& region) {
 FilmRegion decodeFilmRegion(const unsigned char* data, size_t size) {
   if (size < kHeaderBytes || std::memcmp(data, kMagic, 4) != 0)
     throw std::invalid_argument("not a film region (no SPFR header)");
-  if (get32(data + 4) != kFormat)
-    throw std::invalid_argument("film region format " + std::to_string(get32(data + 4)) + ", this build reads " +
-                                std::to_string(kFormat));
+  const uint32_t format = get32(data + 4);
+  if (format != kPlainFormat && format != kRatioFormat)
+    throw std::invalid_argument("film region format " + std::to_string(format) + ", this build reads " +
+                                std::to_string(kPlainFormat) + " and " + std::to_string(kRatioFormat));
+  const bool ratio = format == kRatioFormat;
+  const size_t pixelBytes = kPixelBytes + (ratio ? kRatioBytes : 0);
   FilmRegion r;
   int32_t v[4];
   for (int i = 0; i < 4; ++i) v[i] = int32_t(get32(data + 8 + 4 * i));
@@ -83,17 +99,27 @@ FilmRegion decodeFilmRegion(const unsigned char* data, size_t size) {
     throw std::invalid_argument("film region rectangle [" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " +
                                 std::to_string(v[2]) + ", " + std::to_string(v[3]) + ") is empty or too large");
   const size_t n = size_t(r.rect.area());
-  if (size != kHeaderBytes + n * kPixelBytes)
+  if (size != kHeaderBytes + n * pixelBytes)
     throw std::invalid_argument("film region of " + std::to_string(n) + " pixels is " + std::to_string(size) +
-                                " bytes, expected " + std::to_string(kHeaderBytes + n * kPixelBytes));
+                                " bytes, expected " + std::to_string(kHeaderBytes + n * pixelBytes));
   r.sums.resize(n);
   r.lumOdd.resize(n);
   r.counts.resize(n);
+  if (ratio) r.ratio.resize(n);
   const unsigned char* p = data + kHeaderBytes;
-  for (size_t i = 0; i < n; ++i, p += kPixelBytes) {
+  for (size_t i = 0; i < n; ++i, p += pixelBytes) {
     r.sums[i] = Color(getFloat(p), getFloat(p + 4), getFloat(p + 8));
     r.lumOdd[i] = getFloat(p + 12);
     r.counts[i] = get32(p + 16);
+    if (!ratio) continue;
+    const unsigned char* q = p + kPixelBytes;
+    RatioSums& s = r.ratio[i];
+    s.shadowed = Color(getFloat(q), getFloat(q + 4), getFloat(q + 8));
+    s.unshadowed = getFloat(q + 12);
+    s.analytic = getFloat(q + 16);
+    s.shadowedLumOdd = getFloat(q + 20);
+    s.unshadowedOdd = getFloat(q + 24);
+    s.analyticOdd = getFloat(q + 28);
   }
   return r;
 }

@@ -5,8 +5,10 @@
 // regions copied into one film give that film bit for bit, so the merged image equals the image
 // of a render of the whole frame on one machine.
 //
-// The byte form (encodeFilmRegion) is little-endian and self-describing: "SPFR", format 1, the
-// rectangle, then per pixel r, g, b, odd-luminance (IEEE single) and the count (uint32).
+// The byte form (encodeFilmRegion) is little-endian and self-describing: "SPFR", the format, the
+// rectangle, then per pixel r, g, b, odd-luminance (IEEE single) and the count (uint32); format 1
+// ends there, format 2 (a film of the ratio estimator) adds the pixel's RatioSums: shadowed r, g, b,
+// unshadowed, analytic, and the odd halves of the three (IEEE single each).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -22,6 +24,7 @@ struct FilmRegion {
   std::vector<Color> sums;
   std::vector<float> lumOdd;
   std::vector<uint32_t> counts;
+  std::vector<RatioSums> ratio;  // empty, or one per pixel (the ratio estimator's sums)
 };
 
 // The region `rect` of `film` (any rectangle inside the image), and a region written into a film

@@ -64,7 +64,8 @@ int renderPassCount(int spp) { return spp > 0 ? int(passSizes(uint32_t(spp)).siz
 Renderer::Renderer(const PreparedScene& scene, RenderOptions options)
     : scene_(scene),
       options_(std::move(options)),
-      film_(scene.image().width, scene.image().height, options_.tileSize),
+      film_(scene.image().width, scene.image().height, options_.tileSize,
+            scene.settings().directEstimator == DirectEstimator::Ratio),
       tiles_(film_.tiles()) {
   const int w = film_.width(), h = film_.height();
   int64_t pixels = int64_t(w) * h;
@@ -108,6 +109,22 @@ bool Renderer::shouldStop(bool firstPass) const {
   if (sample & 1u) odd += luminance(c);
 }
 
+// The ratio estimator's terms are parts of the radiance c: clamped with it, they would no longer
+// match it, so a sample that needed the clamp keeps its plain value (no terms).
+[[gnu::always_inline]] inline void Renderer::PixelSums::add(Color c, const RatioTerms& terms, uint32_t sample) {
+  const Color clamped = finiteSample(c);
+  add(clamped, sample);
+  if (clamped == c) ratio.add(terms, sample & 1u);
+}
+
+[[gnu::always_inline]] inline void Renderer::store(const PixelSums& px, size_t i, uint32_t count,
+                                                   TileBuffers& buf) const {
+  buf.sums[i] = px.sum;
+  buf.lumOdd[i] = px.odd;
+  buf.samples[i] = count;
+  if (!buf.ratio.empty()) buf.ratio[i] = px.ratio;
+}
+
 // Inlined into both tile loops: as calls, the ray came back through memory and stalled the
 // caller on a store-forwarding miss (perf, tests/bench/embree_baseline).
 [[gnu::always_inline]] inline PixelSampler Renderer::pixelSampler(uint32_t pixel, uint32_t sample) const {
@@ -137,11 +154,15 @@ void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& b
       PixelSums px;
       for (uint32_t s = pass.first; s < pass.first + pass.count; ++s) {
         const PixelSampler sampler = pixelSampler(pixel, s);
-        px.add(integrator.radiance(cameraRay(x, y, sampler), sampler, stats), s);
+        if (!ratio()) {
+          px.add(integrator.radiance(cameraRay(x, y, sampler), sampler, stats), s);
+          continue;
+        }
+        RatioTerms terms;
+        const Color c = integrator.radiance(cameraRay(x, y, sampler), sampler, stats, &terms);
+        px.add(c, terms, s);
       }
-      buf.sums[i] = px.sum;
-      buf.lumOdd[i] = px.odd;
-      buf.samples[i] = pass.count;
+      store(px, i, pass.count, buf);
     }
   }
   rays = stats.rays;
@@ -174,15 +195,18 @@ void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuf
           camRays[l] = cameraRay(xs[l], y, samplers[l]);
         }
         scene_.embree().intersectCameraPacket(camRays, lanes, recs, hits);
-        for (int l = 0; l < lanes; ++l)
-          px[l].add(integrator.radiance(camRays[l], hits[l] ? &recs[l] : nullptr, samplers[l], stats), s);
+        for (int l = 0; l < lanes; ++l) {
+          const HitRecord* hit = hits[l] ? &recs[l] : nullptr;
+          if (!ratio()) {
+            px[l].add(integrator.radiance(camRays[l], hit, samplers[l], stats), s);
+            continue;
+          }
+          RatioTerms terms;
+          const Color c = integrator.radiance(camRays[l], hit, samplers[l], stats, &terms);
+          px[l].add(c, terms, s);
+        }
       }
-      for (int l = 0; l < lanes; ++l) {
-        const size_t i = size_t(y - tile.y0) * w + (xs[l] - tile.x0);
-        buf.sums[i] = px[l].sum;
-        buf.lumOdd[i] = px[l].odd;
-        buf.samples[i] = pass.count;
-      }
+      for (int l = 0; l < lanes; ++l) store(px[l], size_t(y - tile.y0) * w + (xs[l] - tile.x0), pass.count, buf);
     }
   }
   rays = stats.rays;
@@ -288,7 +312,8 @@ RenderStats Renderer::run() {
     auto work = [&] {
       const FlushToZero ftz;
       const size_t maxArea = size_t(film_.tileSize()) * size_t(film_.tileSize());
-      TileBuffers buffers{std::vector<Color>(maxArea), std::vector<float>(maxArea), std::vector<uint32_t>(maxArea)};
+      TileBuffers buffers{std::vector<Color>(maxArea), std::vector<float>(maxArea), std::vector<uint32_t>(maxArea),
+                          std::vector<RatioSums>(ratio() ? maxArea : 0)};
       while (!stopped_.load(std::memory_order_relaxed)) {
         const size_t t = next.fetch_add(1);
         if (t >= tiles_.size()) break;
@@ -301,7 +326,8 @@ RenderStats Renderer::run() {
         film_.prefetchTile(tiles_[t]);
         if (options_.cameraPackets) renderTilePackets(tiles_[t], pass, buffers, rays);
         else renderTile(tiles_[t], pass, buffers, rays);
-        film_.addTile(tiles_[t], buffers.sums.data(), buffers.lumOdd.data(), buffers.samples.data());
+        film_.addTile(tiles_[t], buffers.sums.data(), buffers.lumOdd.data(), buffers.samples.data(),
+                      buffers.ratio.empty() ? nullptr : buffers.ratio.data());
         // The tile's share of the error estimate, while its pixels are in this core's cache.
         if (estimateAfter(pi)) tileErrors_[t] = tileErrorSums(film_, tiles_[t]);
         int64_t samples = 0;

@@ -74,13 +74,20 @@ class Renderer {
     std::vector<Color> sums;
     std::vector<float> lumOdd;
     std::vector<uint32_t> samples;
+    std::vector<RatioSums> ratio;  // for the ratio estimator, else empty
   };
-  // One pixel's samples of a pass: their sum and the luminance of the odd ones (film.h).
+  // One pixel's samples of a pass: their sum and the luminance of the odd ones (film.h), and the
+  // ratio estimator's sums.
   struct PixelSums {
     Color sum{0.0f};
     float odd = 0.0f;
+    RatioSums ratio;
     void add(Color c, uint32_t sample);
+    void add(Color c, const RatioTerms& terms, uint32_t sample);
   };
+  bool ratio() const { return scene_.settings().directEstimator == DirectEstimator::Ratio; }
+  // The pixel's sums of a pass into the tile's buffers.
+  void store(const PixelSums& px, size_t i, uint32_t count, TileBuffers& buf) const;
   // What both tile paths share per sample: the sampler of (pixel, sample) and its camera ray.
   PixelSampler pixelSampler(uint32_t pixel, uint32_t sample) const;
   Ray cameraRay(int x, int y, const PixelSampler& sampler) const;

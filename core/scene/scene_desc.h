@@ -25,10 +25,12 @@ struct ImageSettings {
 
 enum class SamplerType { Random, Stratified, Sobol };
 
-// How the diffuse light of area lights is estimated (Integrator::direct): by sampling alone, or as
+// How the diffuse light of area lights is estimated (Integrator::direct): by sampling alone, as
 // its unshadowed value in closed form plus the sampled light that shadows take away (a control
-// variate; docs/numerics.md, "The unshadowed light in closed form").
-enum class DirectEstimator { Sampled, ControlVariate };
+// variate; docs/numerics.md, "The unshadowed light in closed form"), or as the closed form times the
+// pixel's fraction of sampled light that shadows let through (the ratio estimator,
+// core/render/ratio_estimator.h).
+enum class DirectEstimator { Sampled, ControlVariate, Ratio };
 
 struct RenderSettings {
   int spp = 16;

@@ -32,26 +32,26 @@ struct Integrator::Shading {
   const Material* material;
 };
 
-Color Integrator::radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats) const {
-  return trace(ray, RayKind::Camera, 0, 1.0f, 1, sampler, stats);
+Color Integrator::radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
+  return trace(ray, RayKind::Camera, 0, 1.0f, 1, sampler, stats, ratio);
 }
 
-Color Integrator::radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler,
-                           TraceStats& stats) const {
+Color Integrator::radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler, TraceStats& stats,
+                           RatioTerms* ratio) const {
   ++stats.rays;
-  return shade(ray, hit, 0, 1.0f, 1, sampler, stats);
+  return shade(ray, hit, 0, 1.0f, 1, sampler, stats, ratio);
 }
 
 Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
-                        const PixelSampler& sampler, TraceStats& stats) const {
+                        const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
   HitRecord rec;
   ++stats.rays;
   const bool hit = scene_.embree().intersect(ray, 0.0f, kInf, kind, rec);
-  return shade(ray, hit ? &rec : nullptr, depth, weight, pathId, sampler, stats);
+  return shade(ray, hit ? &rec : nullptr, depth, weight, pathId, sampler, stats, ratio);
 }
 
 Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
-                        const PixelSampler& sampler, TraceStats& stats) const {
+                        const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
   if (!hit) return scene_.background();
   const EmbreeScene& embree = scene_.embree();
   const HitRecord& rec = *hit;
@@ -77,7 +77,7 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
 
   Color result(0.0f);
   const float diffuseWeight = 1.0f - m.reflect - m.transmit;
-  if (diffuseWeight > 0.0f) result += direct(sh, pathId, sampler, stats) * diffuseWeight;
+  if (diffuseWeight > 0.0f) result += direct(sh, pathId, sampler, stats, weight * diffuseWeight, ratio) * diffuseWeight;
   if (depth >= scene_.settings().maxDepth) return result;
 
   float reflectW = m.reflect, transmitW = 0.0f;
@@ -104,17 +104,18 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
   if (reflectW > 0.0f && weight * reflectW >= minWeight) {
     const Vec3 wr = reflect(sh.wo, sh.nsF);
     const Ray r{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wr), wr};
-    result += trace(r, RayKind::Secondary, depth + 1, weight * reflectW, pathId * 2, sampler, stats) * reflectW;
+    result += trace(r, RayKind::Secondary, depth + 1, weight * reflectW, pathId * 2, sampler, stats, ratio) * reflectW;
   }
   if (transmitW > 0.0f && weight * transmitW >= minWeight) {
     const Ray r{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wt), wt};
-    result += trace(r, RayKind::Secondary, depth + 1, weight * transmitW, pathId * 2 + 1, sampler, stats) *
+    result += trace(r, RayKind::Secondary, depth + 1, weight * transmitW, pathId * 2 + 1, sampler, stats, ratio) *
               transmitW;
   }
   return result;
 }
 
-Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats) const {
+Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats,
+                         float weight, RatioTerms* ratio) const {
   const Material& m = *sh.material;
   const Vec3 p = sh.hit.p;
   const RenderSettings& settings = scene_.settings();
@@ -122,6 +123,7 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
   auto brdf = [&](Vec3 wi) { return blinnPhong(sh.rho, m.specular, m.shininess, sh.nsF, sh.wo, wi); };
   const Color diffuse = sh.rho * kInvPi;  // blinnPhong's Lambert term
   const bool controlVariate = settings.directEstimator == DirectEstimator::ControlVariate && !isBlack(diffuse);
+  const bool ratioTerms = ratio && !isBlack(diffuse);
   Color sum(0.0f);
   int sampledLight = 0;  // among the lights that draw random numbers: picks their sample dimensions
   scene_.lights().forEachType([&](const auto& lights) {
@@ -131,12 +133,13 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
       const auto at = light.at(p, how);
       if (!at.lit()) continue;
       const uint32_t count = at.count();
-      // The control variate: every sample's unshadowed diffuse light is taken away again (also
-      // where the cut below drops the sample, so that what is taken away is an unbiased estimate
-      // of the closed form added after the loop).
-      const bool analytic = Light::kAnalytic && controlVariate;
+      // The control variate and the ratio estimator: every sample's unshadowed diffuse light counts
+      // (also where the cut below drops the sample, so that it is an unbiased estimate of the closed
+      // form).
+      const bool analytic = Light::kAnalytic && (controlVariate || ratioTerms);
       Color acc(0.0f);
       float unshadowed = 0.0f;  // sum of cos_s * scale over the samples, when analytic
+      float shadowed = 0.0f;    // the same times visibility
       for (uint32_t j = 0; j < count; ++j) {
         LightSample s;
         const Vec2 u = Light::kDelta ? Vec2(0.5f, 0.5f) : sampler.get2D(lightDimension(dimension, pathId), j, count);
@@ -149,10 +152,21 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
         // smooth mesh, where the shadow ray decides (setShadowOrigin).
         if (dot(sh.ngF, wi) <= 0.0f && !sh.lifted) continue;
         const float v = s.atInfinity ? visibilityAlong(sh, wi, stats) : visibilityTo(sh, s.point, stats);
-        if (v > 0.0f) acc += brdf(wi) * s.radiance * (cosS * s.scale * v);
+        if (v <= 0.0f) continue;
+        acc += brdf(wi) * s.radiance * (cosS * s.scale * v);
+        if (analytic) shadowed += cosS * s.scale * v;
       }
-      if constexpr (Light::kAnalytic)  // only these samplers have the closed form
-        if (analytic) acc += diffuse * light.radiance * (float(at.unshadowedCosine(sh.nsF)) * float(count) - unshadowed);
+      if constexpr (Light::kAnalytic) {  // only these samplers have the closed form
+        if (analytic && controlVariate) {
+          acc += diffuse * light.radiance * (float(at.unshadowedCosine(sh.nsF)) * float(count) - unshadowed);
+        } else if (analytic) {
+          const Color seen = diffuse * light.radiance * weight;  // what the pixel takes of it
+          const float w = luminance(seen);
+          ratio->shadowed += seen * (shadowed / float(count));
+          ratio->unshadowed += w * (unshadowed / float(count));
+          ratio->analytic += w * float(at.unshadowedCosine(sh.nsF));
+        }
+      }
       sum += Light::kDelta ? acc : acc / float(count);
     }
   });

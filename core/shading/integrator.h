@@ -5,6 +5,7 @@
 // transmit weights crossed) and area lights sampled light_samples times per shading point.
 #include <cstdint>
 
+#include "core/render/ratio_estimator.h"
 #include "core/render/sampler.h"
 #include "core/scene/prepared_scene.h"
 
@@ -17,21 +18,27 @@ struct TraceStats {
 class Integrator {
  public:
   explicit Integrator(const PreparedScene& scene) : scene_(scene) {}
-  // Radiance along a camera ray.
-  Color radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats) const;
+  // Radiance along a camera ray. ratio: where the ratio estimator's terms of the sample go
+  // (render.direct_estimator "ratio"; ratio_estimator.h), else null.
+  Color radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio = nullptr) const;
   // The same for a camera ray already traced (in a packet): its closest hit, or null for a miss.
-  Color radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler, TraceStats& stats) const;
+  Color radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler, TraceStats& stats,
+                 RatioTerms* ratio = nullptr) const;
 
  private:
   struct Shading;  // the hit being shaded, oriented towards the viewer
+  // weight: the product of the reflect and transmit weights that lead here (what the pixel takes
+  // of this ray's radiance).
   Color trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
-              const PixelSampler& sampler, TraceStats& stats) const;
+              const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const;
   Color shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
-              const PixelSampler& sampler, TraceStats& stats) const;
+              const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const;
   // Where the shading point's shadow rays start: the hit, or on a smooth mesh the hit lifted
   // towards the surface the normals describe (SurfaceHit::shadowLift, on the viewer's side).
   static void setShadowOrigin(Shading& sh, bool outside);
-  Color direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats) const;
+  // ratio: adds the terms of this shading point's diffuse light, the pixel taking `weight` of it.
+  Color direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats, float weight,
+               RatioTerms* ratio) const;
   // Fraction of light that reaches the shading point from infinitely far along the unit `wi`.
   float visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const;
   // Fraction of light that reaches the shading point from `target` (a point on a light).

@@ -101,6 +101,17 @@ TEST(PieceMergeTest, KRegionsMergeToTheWholeRenderBitForBit) {
   }
 }
 
+TEST(PieceMergeTest, RatioEstimatorFilmsMergeBitForBit) {
+  // Its pixels' values come from per-pixel sums the regions carry (film_region.h, format 2); the
+  // merged film is made without them, as the cluster's is.
+  SceneDesc s = noisyScene(150, 120, SamplerType::Sobol);
+  s.render.directEstimator = DirectEstimator::Ratio;
+  const Rendered whole = wholeRender(s, 2);
+  expectSame(whole, mergedRender(s, gridRegions(150, 120, 7), 2), "ratio, K = 7");
+  s.render.directEstimator = DirectEstimator::Sampled;
+  EXPECT_FALSE(whole.rgb == wholeRender(s, 2).rgb);  // the estimator did something
+}
+
 TEST(PieceMergeTest, MergeOrderDoesNotMatter) {
   const SceneDesc s = noisyScene(70, 45, SamplerType::Sobol);
   std::vector<TileRect> regions = gridRegions(70, 45, 4);

@@ -54,8 +54,11 @@ TEST(FilmRegionTest, AnythingElseIsRefusedSayingWhy) {
   };
   EXPECT_NE(message({}).find("no SPFR header"), std::string::npos);
   auto other = bytes;
-  other[4] = 2;
-  EXPECT_NE(message(other).find("format 2"), std::string::npos);
+  other[4] = 3;
+  EXPECT_NE(message(other).find("format 3"), std::string::npos);
+  auto ratioFormat = bytes;  // format 2 is longer by the ratio sums
+  ratioFormat[4] = 2;
+  EXPECT_NE(message(ratioFormat).find("expected 336"), std::string::npos);
   auto shorter = bytes;
   shorter.pop_back();
   EXPECT_NE(message(shorter).find("expected 144"), std::string::npos);
@@ -79,6 +82,57 @@ TEST(FilmRegionTest, ExtractAndStoreCopyTheFilmData) {
   EXPECT_EQ(b.samples(20, 17), 3u);
   EXPECT_EQ(b.samples(20, 15), 0u);
   EXPECT_THROW(extractRegion(a, {0, 0, 41, 20}), std::invalid_argument);
+}
+
+TEST(FilmRegionTest, RatioSumsRoundTripAndMakeThePixelsValue) {
+  FilmRegion r = sampleRegion();
+  for (int i = 0; i < 6; ++i) {
+    RatioSums q;
+    q.shadowed = Color(float(i), -0.0f, 1e-40f);
+    q.unshadowed = float(i) + 0.5f;
+    q.analytic = std::numeric_limits<float>::max();
+    q.shadowedLumOdd = 1e30f;
+    q.unshadowedOdd = std::nextafter(1.0f, 2.0f);
+    q.analyticOdd = float(i) * 0.25f;
+    r.ratio.push_back(q);
+  }
+  const std::vector<unsigned char> bytes = encodeFilmRegion(r);
+  EXPECT_EQ(bytes[4], 2);
+  EXPECT_EQ(bytes.size(), 24u + 6 * (20 + 32));
+  const FilmRegion back = decodeFilmRegion(bytes.data(), bytes.size());
+  ASSERT_EQ(back.ratio.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) {
+    const RatioSums &a = r.ratio[i], &b = back.ratio[i];
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(sameBits(a.shadowed[c], b.shadowed[c])) << i;
+    for (auto f : {&RatioSums::unshadowed, &RatioSums::analytic, &RatioSums::shadowedLumOdd, &RatioSums::unshadowedOdd,
+                   &RatioSums::analyticOdd})
+      EXPECT_TRUE(sameBits(a.*f, b.*f)) << i;
+  }
+  // A pixel of 4 samples summing to 4 (grey), of which the shadowed light sums to 1 with its
+  // unshadowed samples at 2 against a closed form of 3: 4 + 1 * (3 / 2 - 1) = 4.5, over 4 samples.
+  Film ratioFilm(16, 16, 16, true);
+  const Color sum(4.0f);
+  const float lumOdd = 2.0f;
+  const uint32_t count = 4;
+  RatioSums q;
+  q.shadowed = Color(1.0f);
+  q.unshadowed = 2.0f;
+  q.analytic = 3.0f;
+  const TileRect one{0, 0, 1, 1};
+  ratioFilm.addTile(one, &sum, &lumOdd, &count, &q);
+  EXPECT_FLOAT_EQ(ratioFilm.image().at(0, 0).x, 1.125f);
+  EXPECT_THROW(ratioFilm.addTile(one, &sum, &lumOdd, &count), std::invalid_argument);  // sums missing
+  // A film made without ratio sums takes them from a region that has them (the cluster's merge).
+  Film plain(16, 16, 16);
+  EXPECT_FALSE(plain.hasRatio());
+  storeRegion(plain, extractRegion(ratioFilm, {0, 0, 16, 16}));
+  EXPECT_TRUE(plain.hasRatio());
+  EXPECT_EQ(plain.image().rgb, ratioFilm.image().rgb);
+  // With no unshadowed sample known, the plain sum stands.
+  Film noSamples(16, 16, 16, true);
+  q.unshadowed = 0.0f;
+  noSamples.addTile(one, &sum, &lumOdd, &count, &q);
+  EXPECT_FLOAT_EQ(noSamples.image().at(0, 0).x, 1.0f);
 }
 
 TEST(FilmRegionTest, TileAlignment) {

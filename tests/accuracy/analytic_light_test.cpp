@@ -1,7 +1,8 @@
-// The control-variate estimator of area light (render.direct_estimator = "control_variate",
-// Integrator::direct) against closed forms: exact at one light sample where the light is unoccluded,
-// and, under an occluder, converging to the light that the occluder leaves visible (Lambert's
-// formula over the light minus the occluder's shadow polygon), as the plain estimator does.
+// The estimators of area light that use its closed form (render.direct_estimator "control_variate"
+// and "ratio", Integrator::direct, core/render/ratio_estimator.h) against closed forms: exact at one
+// light sample where the light is unoccluded, and, under an occluder, converging to the light that
+// the occluder leaves visible (Lambert's formula over the light minus the occluder's shadow polygon),
+// as the plain estimator does; the ratio estimator over a pixel's samples, not per sample.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,7 +49,7 @@ double worstUnoccludedError(const SceneDesc& s, const AreaLightDesc& light) {
   return worst;
 }
 
-TEST(ControlVariateTest, UnoccludedLightIsExactAtOneSample) {
+TEST(AnalyticLightTest, UnoccludedLightIsExactAtOneSample) {
   // With nothing in the way every sample's visibility is 1: what the samples add, the control
   // variate takes away again, and the closed form is left (float rounding only). The plain
   // estimator at one area sample is far off, which is what makes this a test of the estimator.
@@ -59,13 +60,16 @@ TEST(ControlVariateTest, UnoccludedLightIsExactAtOneSample) {
     s.render.directEstimator = DirectEstimator::ControlVariate;
     const double cv = worstUnoccludedError(s, light);
     EXPECT_LT(cv, 2e-5) << "light_sampling " << int(how);
+    s.render.directEstimator = DirectEstimator::Ratio;
+    const double ratio = worstUnoccludedError(s, light);
+    EXPECT_LT(ratio, 2e-5) << "light_sampling " << int(how);
     s.render.directEstimator = DirectEstimator::Sampled;
     const double plain = worstUnoccludedError(s, light);
     if (how == LightSampling::Area) {
       EXPECT_GT(plain, 0.05);
     }
     RecordProperty(how == LightSampling::Area ? "worst_error_area" : "worst_error_solid_angle",
-                   std::to_string(cv) + " (plain " + std::to_string(plain) + ")");
+                   std::to_string(cv) + " (ratio " + std::to_string(ratio) + ", plain " + std::to_string(plain) + ")");
   }
 }
 
@@ -94,27 +98,36 @@ double visibleIrradiance(const FlatRect& light, const FlatRect& occluder, Vec3 p
   return whole - polygonIrradiance(polygon(x0, x1, z0, z1), p, {0, 1, 0}, L);
 }
 
-TEST(ControlVariateTest, ShadowOfAnOccluderMatchesTheVisiblePolygon) {
-  // Floor y = 0, a 1 x 1 light at y = 2, an opaque strip at y = 0.5 (|x| <= 0.3, long in z); the
-  // camera at y = 0.45 looks straight down and sees umbra (|x| < 0.23), penumbrae and fully lit
-  // floor (|x| > 0.57). One pixel sample at the pixel's centre, many light samples: each pixel is
-  // one point's estimate, compared with the closed form there. Both estimators must converge to it.
-  const FlatRect light{-0.5, 0.5, -0.5, 0.5, 2.0}, occluder{-0.3, 0.3, -3.0, 3.0, 0.5};
-  const int size = 32;
-  SceneDesc s = test::baseScene(size, size);
+// Floor y = 0, a 1 x 1 light at y = 2, an opaque strip at y = 0.5 (|x| <= 0.3, long in z); the
+// camera at y = 0.45 looks straight down and sees umbra (|x| < 0.23), penumbrae and fully lit floor
+// (|x| > 0.57).
+constexpr FlatRect kStripLight{-0.5, 0.5, -0.5, 0.5, 2.0}, kStrip{-0.3, 0.3, -3.0, 3.0, 0.5};
+constexpr int kStripSize = 32;
+SceneDesc stripScene(AreaLightDesc& a) {
+  SceneDesc s = test::baseScene(kStripSize, kStripSize);
   s.camera.position = {0, 0.45f, 0.001f};
   s.camera.fovDeg = 120;
   test::addPlane(s, {0, 0, 0}, {0, 1, 0}, test::addMaterial(s, test::diffuse(kRho)));
   // edge_u x edge_v = (1, 0, 0) x (0, 0, 1) points down.
-  AreaLightDesc a = test::areaLight({-0.5f, 2.0f, -0.5f}, {1, 0, 0}, {0, 0, 1}, Color(kL));
+  a = test::areaLight({-0.5f, 2.0f, -0.5f}, {1, 0, 0}, {0, 0, 1}, Color(kL));
   a.visible = false;
   s.lights.push_back(a);
   s.objects.push_back({RectangleDesc{{-0.3f, 0.5f, -3.0f}, {0.6f, 0, 0}, {0, 0, 6.0f}},
                        test::addMaterial(s, test::diffuse(0.5f))});
+  return s;
+}
+
+TEST(AnalyticLightTest, ShadowOfAnOccluderMatchesTheVisiblePolygon) {
+  // One pixel sample at the pixel's centre, many light samples: each pixel is one point's estimate,
+  // compared with the closed form there. Every estimator must converge to it.
+  const FlatRect light = kStripLight, occluder = kStrip;
+  const int size = kStripSize;
+  AreaLightDesc a;
+  SceneDesc s = stripScene(a);
   s.render.lightSamples = 1024;
   const Camera cam(s.camera, size, size);
   const double lit = kRho / M_PI * polygonIrradiance(corners(a), {0, 0, 0}, {0, 1, 0}, kL);
-  for (DirectEstimator e : {DirectEstimator::Sampled, DirectEstimator::ControlVariate}) {
+  for (DirectEstimator e : {DirectEstimator::Sampled, DirectEstimator::ControlVariate, DirectEstimator::Ratio}) {
     s.render.directEstimator = e;
     const FloatImage img = test::renderScene(s);
     double worst = 0;
@@ -138,9 +151,58 @@ TEST(ControlVariateTest, ShadowOfAnOccluderMatchesTheVisiblePolygon) {
     EXPECT_GT(umbra, 50);
     EXPECT_GT(penumbra, 200);
     EXPECT_GT(full, 50);
-    RecordProperty(e == DirectEstimator::Sampled ? "worst_error_sampled" : "worst_error_control_variate",
+    RecordProperty(e == DirectEstimator::Sampled          ? "worst_error_sampled"
+                   : e == DirectEstimator::ControlVariate ? "worst_error_control_variate"
+                                                          : "worst_error_ratio",
                    std::to_string(worst));
   }
+}
+
+TEST(AnalyticLightTest, RatioEstimatorConvergesOverThePixelsSamples) {
+  // One light sample per camera sample, 256 camera samples per pixel spread over the pixel: the
+  // ratio is only right if it is taken over the pixel's sums. Taken per sample it is the closed form
+  // times that one sample's visibility, whose mean weighs the light's points by the sampling density
+  // (by area here) instead of by what they contribute: biased in every penumbra pixel however many
+  // samples are taken. Expected: the closed form averaged over the pixel's footprint (8 x 8 points).
+  AreaLightDesc a;
+  SceneDesc s = stripScene(a);
+  s.render.spp = 256;
+  s.render.lightSampling = LightSampling::Area;
+  s.render.directEstimator = DirectEstimator::Ratio;
+  const FloatImage img = test::renderScene(s);
+  const Camera cam(s.camera, kStripSize, kStripSize);
+  const double lit = kRho / M_PI * polygonIrradiance(corners(a), {0, 0, 0}, {0, 1, 0}, kL);
+  double sum = 0, sumSq = 0, worstExact = 0;
+  int penumbra = 0;
+  for (int y = 0; y < kStripSize; ++y)
+    for (int x = 0; x < kStripSize; ++x) {
+      double expected = 0, whole = 0;
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i) {
+          Vec3 p;
+          ASSERT_TRUE(test::planeHitAt(cam, float(x) + (float(i) + 0.5f) / 8, float(y) + (float(j) + 0.5f) / 8, p));
+          expected += kRho / M_PI * visibleIrradiance(kStripLight, kStrip, p, kL) / 64;
+          whole += kRho / M_PI * polygonIrradiance(corners(a), p, {0, 1, 0}, kL) / 64;
+        }
+      const double err = (img.at(x, y).x - expected) / lit;
+      if (expected <= 0 || expected >= whole * (1 - 1e-9)) {  // umbra or fully lit: no noise at all
+        worstExact = std::max(worstExact, std::fabs(err));
+        continue;
+      }
+      ++penumbra;
+      sum += err;
+      sumSq += err * err;
+    }
+  ASSERT_GT(penumbra, 200);
+  const double bias = sum / penumbra, rms = std::sqrt(sumSq / penumbra);
+  // Measured: bias ~ 1e-4, rms ~ 0.3% of the lit level, worst unshadowed or umbra pixel ~ 1e-4
+  // (the footprint's 64 points against the pixel's 256 samples).
+  EXPECT_LT(std::fabs(bias), 0.002);
+  EXPECT_LT(rms, 0.01);
+  EXPECT_LT(worstExact, 0.002);
+  RecordProperty("penumbra_bias", std::to_string(bias));
+  RecordProperty("penumbra_rms", std::to_string(rms));
+  RecordProperty("worst_lit_or_umbra", std::to_string(worstExact));
 }
 
 }  // namespace
