@@ -66,6 +66,15 @@ double processCpuSeconds() {
 // ---------------------------------------------------------------------------------------------
 // Options
 
+// The direct-light estimators by their scene-format names.
+struct EstimatorName {
+  const char* name;
+  DirectEstimator estimator;
+};
+constexpr EstimatorName kEstimators[] = {{"sampled", DirectEstimator::Sampled},
+                                         {"control_variate", DirectEstimator::ControlVariate},
+                                         {"ratio", DirectEstimator::Ratio}};
+
 struct Options {
   std::vector<std::string> scenes{"area_plane", "soft_shadows", "glass_mirror"};
   fs::path csv = fs::path(SPECULA_SOURCE_DIR) / "docs/bench/speed_vs_error.csv";
@@ -80,8 +89,12 @@ struct Options {
   bool adaptive = true;
   bool adaptiveArea = true;  // adaptive with area light sampling too (--no-adaptive-area: solid angle only)
   bool rebuildReference = false;
-  // The direct-light estimators measured (--estimators sampled,control_variate).
-  std::vector<DirectEstimator> estimators{DirectEstimator::Sampled, DirectEstimator::ControlVariate};
+  // The direct-light estimators measured (--estimators sampled,control_variate,ratio).
+  std::vector<DirectEstimator> estimators{DirectEstimator::Sampled, DirectEstimator::ControlVariate,
+                                          DirectEstimator::Ratio};
+  // The bias measurement (--bias-seeds S [--bias-spp N]): 0 seeds, none (measureBias).
+  int biasSeeds = 0;
+  int biasSpp = 256;
   // The samplers measured (--samplers random,stratified,sobol).
   std::vector<SamplerType> samplers{SamplerType::Random, SamplerType::Stratified, SamplerType::Sobol};
 };
@@ -99,7 +112,7 @@ std::vector<std::string> splitList(const std::string& s) {
                "speed_vs_error: %s\nusage: speed_vs_error [--scenes area_plane,soft_shadows,glass_mirror] "
                "[--csv FILE] [--ref-dir DIR] [--reps N] [--threads N] [--max-spp N] [--ref-spp N] "
                "[--adaptive-cap N] [--targets 0.2,0.1,...] [--no-adaptive] [--no-adaptive-area] [--rebuild-reference] "
-               "[--samplers random,stratified,sobol] [--estimators sampled,control_variate]\n",
+               "[--samplers random,stratified,sobol] [--estimators sampled,control_variate,ratio] [--bias-seeds S] [--bias-spp N]\n",
                msg);
   std::exit(2);
 }
@@ -133,6 +146,8 @@ Options parseArgs(int argc, char** argv) {
     } else if (a == "--no-adaptive") o.adaptive = false;
     else if (a == "--no-adaptive-area") o.adaptiveArea = false;
     else if (a == "--rebuild-reference") o.rebuildReference = true;
+    else if (a == "--bias-seeds") o.biasSeeds = std::stoi(value());
+    else if (a == "--bias-spp") o.biasSpp = std::stoi(value());
     else if (a == "--samplers") {
       o.samplers.clear();
       for (const std::string& e : splitList(value())) {
@@ -144,9 +159,10 @@ Options parseArgs(int argc, char** argv) {
     } else if (a == "--estimators") {
       o.estimators.clear();
       for (const std::string& e : splitList(value())) {
-        if (e == "sampled") o.estimators.push_back(DirectEstimator::Sampled);
-        else if (e == "control_variate") o.estimators.push_back(DirectEstimator::ControlVariate);
-        else usage(("unknown estimator " + e).c_str());
+        const auto known = std::find_if(std::begin(kEstimators), std::end(kEstimators),
+                                        [&](const EstimatorName& n) { return e == n.name; });
+        if (known == std::end(kEstimators)) usage(("unknown estimator " + e).c_str());
+        o.estimators.push_back(known->estimator);
       }
     }
     else if (a == "--help" || a == "-h") usage("help");
@@ -342,7 +358,11 @@ const char* samplerName(SamplerType s) {
   return s == SamplerType::Random ? "random" : s == SamplerType::Stratified ? "stratified" : "sobol";
 }
 const char* lightName(LightSampling l) { return l == LightSampling::SolidAngle ? "solid_angle" : "area"; }
-const char* estimatorName(DirectEstimator e) { return e == DirectEstimator::Sampled ? "sampled" : "control_variate"; }
+const char* estimatorName(DirectEstimator e) {
+  for (const EstimatorName& n : kEstimators)
+    if (n.estimator == e) return n.name;
+  return "?";
+}
 
 // The high-spp reference: two independent halves (seeds 1001 and 1002, never used by the
 // measured renders), averaged; rel RMSE of the average ~ rms(A - B) / 2 / mean.
@@ -450,7 +470,9 @@ struct Measurement {
   double medianCpu() const { return medianOf(cpus); }
   std::string label() const {
     const std::string base = std::string(samplerName(config.sampler)) + " " + lightName(config.light) +
-                             (config.estimator == DirectEstimator::ControlVariate ? " cv" : "");
+                             (config.estimator == DirectEstimator::ControlVariate ? " cv"
+                              : config.estimator == DirectEstimator::Ratio        ? " ratio"
+                                                                                  : "");
     return config.mode == "adaptive" ? "adaptive " + base : base;
   }
 };
@@ -479,6 +501,99 @@ void measure(Measurement& m, const BenchScene& s, int threads) {
   } else if (r.image.rgb != m.firstImage) {
     m.repsIdentical = false;
   }
+}
+
+// An estimator's bias at `spp` (sobol): renders with seeds 1..S (the measured renders use seed 0, the
+// reference 1001 and 1002), averaged. Per pixel the average differs from the reference by the bias,
+// the average's own noise and the reference's; the average's noise is estimated from the spread of
+// the seeds (variance / S), the reference's from its halves, so bias^2 ~ mse - noise^2 - ref^2 (all
+// relative to the reference's mean luminance). shift: the image mean's signed relative difference.
+// paired: the ratio estimator is also compared with the control variate (unbiased) rendered from the
+// same seeds, which draws the same samples: their per-seed difference has little noise, so the bias
+// of the ratio estimator is resolved far below the reference's noise (pairedBias, -1 if not paired).
+struct Bias {
+  double rmse = 0, noise = 0, bias = 0, shift = 0, pairedBias = -1, pairedNoise = -1;
+};
+// Per pixel the sum and the sum of squares of some images; rms of their mean and that mean's noise.
+struct PixelStats {
+  std::vector<double> sum, sumSq;
+  int n = 0;
+  void add(const std::vector<double>& v) {
+    if (sum.empty()) sum.assign(v.size(), 0.0), sumSq.assign(v.size(), 0.0);
+    for (size_t i = 0; i < v.size(); ++i) sum[i] += v[i], sumSq[i] += v[i] * v[i];
+    ++n;
+  }
+  double mean(size_t i) const { return sum[i] / n; }
+  double varianceOfMean(size_t i) const { return std::max(0.0, sumSq[i] - n * mean(i) * mean(i)) / (n - 1) / n; }
+};
+Bias measureBias(const BenchScene& s, DirectEstimator e, LightSampling ls, int spp, int seeds, int threads) {
+  const std::vector<double>& ref = s.refBox;
+  const bool paired = e == DirectEstimator::Ratio;
+  PixelStats images, differences;
+  for (int k = 1; k <= seeds; ++k) {
+    SceneDesc d = s.desc;
+    d.render.sampler = SamplerType::Sobol;
+    d.render.lightSampling = ls;
+    d.render.directEstimator = e;
+    d.render.spp = spp;
+    d.render.seed = uint64_t(k);
+    d.render.targetError.reset();
+    std::vector<double> lum = luminanceOf(render(d, threads).image);
+    images.add(lum);
+    if (!paired) continue;
+    d.render.directEstimator = DirectEstimator::ControlVariate;
+    const std::vector<double> other = luminanceOf(render(d, threads).image);
+    for (size_t i = 0; i < lum.size(); ++i) lum[i] -= other[i];
+    differences.add(lum);
+  }
+  const double refMean = meanOf(ref), m = double(ref.size());
+  double mse = 0, var = 0, shift = 0, dSq = 0, dVar = 0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    mse += (images.mean(i) - ref[i]) * (images.mean(i) - ref[i]);
+    var += images.varianceOfMean(i);
+    shift += images.mean(i) - ref[i];
+    if (!paired) continue;
+    dSq += differences.mean(i) * differences.mean(i);
+    dVar += differences.varianceOfMean(i);
+  }
+  Bias b;
+  b.rmse = std::sqrt(mse / m) / refMean;
+  b.noise = std::sqrt(var / m) / refMean;
+  b.bias = std::sqrt(std::max(0.0, b.rmse * b.rmse - b.noise * b.noise - s.refRelError * s.refRelError));
+  b.shift = shift / m / refMean;
+  if (paired) {
+    b.pairedBias = std::sqrt(std::max(0.0, dSq - dVar) / m) / refMean;
+    b.pairedNoise = std::sqrt(dVar / m) / refMean;
+  }
+  return b;
+}
+
+void printBias(const std::vector<BenchScene>& scenes, const Options& o) {
+  std::printf("\n== bias: sobol, %d spp, average of %d seeds against the reference (relative to its mean) ==\n",
+              o.biasSpp, o.biasSeeds);
+  std::printf("| %-20s | %-15s | %-11s | %9s | %9s | %9s | %9s | %9s | %11s | %11s |\n", "scene", "estimator",
+              "light", "rmse(avg)", "noise", "ref noise", "bias", "shift", "bias vs cv", "its noise");
+  std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(22, '-').c_str(), std::string(17, '-').c_str(),
+              std::string(13, '-').c_str(), std::string(11, '-').c_str(), std::string(11, '-').c_str(),
+              std::string(11, '-').c_str(), std::string(11, '-').c_str(), std::string(11, '-').c_str(),
+              std::string(13, '-').c_str(), std::string(13, '-').c_str());
+  for (const BenchScene& s : scenes)
+    for (DirectEstimator e : o.estimators)
+      for (LightSampling ls : {LightSampling::SolidAngle, LightSampling::Area}) {
+        const Bias b = measureBias(s, e, ls, o.biasSpp, o.biasSeeds, o.threads);
+        char paired[2][16] = {"", ""};
+        if (b.pairedBias >= 0) {
+          std::snprintf(paired[0], sizeof paired[0], "%.6f", b.pairedBias);
+          std::snprintf(paired[1], sizeof paired[1], "%.6f", b.pairedNoise);
+        }
+        std::printf("| %-20s | %-15s | %-11s | %9.5f | %9.5f | %9.5f | %9.5f | %+9.5f | %11s | %11s |\n",
+                    s.name.c_str(), estimatorName(e), lightName(ls), b.rmse, b.noise, s.refRelError, b.bias, b.shift,
+                    paired[0], paired[1]);
+        std::fflush(stdout);
+      }
+  std::printf("(bias = sqrt(rmse^2 - noise^2 - ref noise^2), 0 when the rest explains it all; shift: signed, of "
+              "the image's mean;\n bias vs cv: the ratio estimator against the control variate on the same samples, "
+              "and the noise of that difference's mean)\n");
 }
 
 // Time to reach `target` along a curve ordered by effort: first crossing, log-log interpolation.
@@ -636,6 +751,7 @@ int main(int argc, char** argv) {
                   allFeatures->medianCpu() / normal->medianCpu(), same ? "bit-identical" : "DIFFER");
     }
   }
+  if (o.biasSeeds > 1) printBias(scenes, o);
   std::printf("\nwrote %s; total %.0f s\n", o.csv.string().c_str(), since(tStart));
   return 0;
 }
