@@ -64,6 +64,19 @@ TEST(CameraPacketsTest, SameImageAsSingleRays) {
   EXPECT_EQ(single, render(s, true, 7, 2));  // tiles narrower than a packet, two threads
 }
 
+TEST(CameraPacketsTest, SameImageAsSingleRaysUnderTheRatioEstimator) {
+  // Its per-pixel sums (ratio_estimator.h) go through both tile loops too.
+  SceneDesc s = mixedScene();
+  s.lights.push_back(test::areaLight({-1, 3, -1}, {2, 0, 0}, {0, 0, 2}, Color(5.0f)));
+  s.render.directEstimator = DirectEstimator::Ratio;
+  const auto single = render(s, false, 16, 1);
+  s.render.directEstimator = DirectEstimator::Sampled;
+  ASSERT_NE(single, render(s, false, 16, 1)) << "the estimator must change the image, or this proves nothing";
+  s.render.directEstimator = DirectEstimator::Ratio;
+  EXPECT_EQ(single, render(s, true, 16, 1));
+  EXPECT_EQ(single, render(s, true, 7, 2));
+}
+
 TEST(CameraPacketsTest, UntraceableCameraRaysAreMissesInPackets) {
   SceneDesc s = mixedScene();
   s.camera.position = {0, 2, 1e30f};  // Embree cannot trace from there: every ray is a miss
