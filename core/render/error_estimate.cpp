@@ -1,6 +1,7 @@
 #include "core/render/error_estimate.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 namespace specula {
@@ -77,16 +78,31 @@ double windowError(const FilmMoments& m, int width, int height, int x, int y, do
 
 }  // namespace
 
+WindowErrors::WindowErrors(const FilmMoments& m, int width, int height)
+    : m_(m), width_(width), height_(height), mean_(imageMean(m)),
+      errors_(size_t(width) * size_t(height), std::numeric_limits<double>::quiet_NaN()) {}
+
+double WindowErrors::at(int x, int y) {
+  double& e = errors_[size_t(y) * size_t(width_) + size_t(x)];
+  if (std::isnan(e)) e = windowError(m_, width_, height_, x, y, mean_);
+  return e;
+}
+
 size_t markConverged(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
                      std::vector<uint8_t>& active) {
-  const double mean = imageMean(m);
+  WindowErrors errors(m, width, height);
+  return markConverged(m, errors, rule, active);
+}
+
+size_t markConverged(const FilmMoments& m, WindowErrors& errors, const AdaptiveRule& rule,
+                     std::vector<uint8_t>& active) {
+  const int width = errors.width(), height = errors.height();
   // Pixels that must go on: active and not yet converged.
   std::vector<uint8_t> goOn(active.size(), 0);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const size_t i = size_t(y) * width + x;
-      goOn[i] = active[i] && (m.count[i] < std::max(2u, rule.minSamples) ||
-                              !(windowError(m, width, height, x, y, mean) < rule.target));
+      goOn[i] = active[i] && (m.count[i] < std::max(2u, rule.minSamples) || !(errors.at(x, y) < rule.target));
     }
   // Active: those and their 3x3 neighbourhood.
   size_t remaining = 0;
@@ -104,24 +120,27 @@ size_t markConverged(const FilmMoments& m, int width, int height, const Adaptive
 
 int64_t forecastRemainingSamples(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
                                  const std::vector<uint8_t>& active, const std::vector<uint32_t>& passEnds) {
-  const double mean = imageMean(m);
+  WindowErrors errors(m, width, height);
+  return forecastRemainingSamples(m, errors, rule, active, passEnds);
+}
+
+int64_t forecastRemainingSamples(const FilmMoments& m, WindowErrors& errors, const AdaptiveRule& rule,
+                                 const std::vector<uint8_t>& active, const std::vector<uint32_t>& passEnds) {
   const uint32_t last = passEnds.empty() ? 0 : passEnds.back();
+  const int width = errors.width();
   int64_t remaining = 0;
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const size_t i = size_t(y) * width + x;
-      if (!active[i]) continue;
-      const uint32_t n = m.count[i];
-      double need = double(last);  // unknown error (fewer than 2 samples): the most it may take
-      if (n >= 2) {
-        const double rel = windowError(m, width, height, x, y, mean);
-        need = std::max(double(rule.minSamples), double(n) * (rel / rule.target) * (rel / rule.target));
-      }
-      // Pixels are judged only at the end of a pass: the first pass end at or after the need.
-      const auto end = std::lower_bound(passEnds.begin(), passEnds.end(), uint32_t(std::min(need, double(last))));
-      const uint32_t stop = end == passEnds.end() ? last : *end;
-      if (stop > n) remaining += stop - n;
+  for (size_t i = 0; i < active.size(); ++i) {
+    if (!active[i]) continue;
+    const uint32_t n = m.count[i];
+    double need = double(last);  // unknown error (fewer than 2 samples): the most it may take
+    if (n >= 2) {
+      const double rel = errors.at(int(i % size_t(width)), int(i / size_t(width)));
+      need = std::max(double(rule.minSamples), double(n) * (rel / rule.target) * (rel / rule.target));
     }
+    // Pixels are judged only at the end of a pass: the first pass end at or after the need.
+    const auto end = std::lower_bound(passEnds.begin(), passEnds.end(), uint32_t(std::min(need, double(last))));
+    const uint32_t stop = end == passEnds.end() ? last : *end;
+    if (stop > n) remaining += stop - n;
   }
   return remaining;
 }

@@ -46,6 +46,24 @@ struct AdaptiveRule {
 // neighbours still disagree. Updates `active` (1: sample on) and returns how many are active.
 size_t markConverged(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
                      std::vector<uint8_t>& active);
+// The pixels' errors as markConverged judges them, each computed when first asked for: one per
+// pass serves markConverged and then forecastRemainingSamples (the overloads below) on the same
+// moments. Only active pixels are asked for, a few percent of the image late in a render.
+class WindowErrors {
+ public:
+  WindowErrors(const FilmMoments& m, int width, int height);  // m must outlive this
+  double at(int x, int y);
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  const FilmMoments& m_;
+  int width_, height_;
+  double mean_;
+  std::vector<double> errors_;  // NaN: not computed yet
+};
+size_t markConverged(const FilmMoments& m, WindowErrors& errors, const AdaptiveRule& rule,
+                     std::vector<uint8_t>& active);
 
 // How many more samples the active pixels will take before they converge, from each pixel's
 // estimated error and its decay as 1/sqrt(n): a pixel at error e (relative to the image's mean
@@ -54,6 +72,8 @@ size_t markConverged(const FilmMoments& m, int width, int height, const Adaptive
 // cumulative sample counts at which pixels are judged, ascending, the last being spp) at or after
 // that. A pixel with fewer than 2 samples is assumed to take them all.
 int64_t forecastRemainingSamples(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
+                                 const std::vector<uint8_t>& active, const std::vector<uint32_t>& passEnds);
+int64_t forecastRemainingSamples(const FilmMoments& m, WindowErrors& errors, const AdaptiveRule& rule,
                                  const std::vector<uint8_t>& active, const std::vector<uint32_t>& passEnds);
 
 }  // namespace specula

@@ -242,12 +242,12 @@ AdaptiveRule adaptiveRule(const RenderSettings& rs) {
 
 }  // namespace
 
-int64_t Renderer::forecastRemaining(const FilmMoments& m) const {
+int64_t Renderer::forecastRemaining(const FilmMoments& m, WindowErrors& errors) const {
   const AdaptiveRule rule = adaptiveRule(scene_.settings());
   std::vector<uint32_t> judged;  // the pass ends at which pixels may stop
   for (const Pass& p : passes_)
     if (p.first + p.count >= rule.minSamples) judged.push_back(p.first + p.count);
-  return forecastRemainingSamples(m, film_.width(), film_.height(), rule, active_, judged);
+  return forecastRemainingSamples(m, errors, rule, active_, judged);
 }
 
 bool Renderer::afterPass(size_t pass, uint32_t samplesSoFar) {
@@ -260,13 +260,14 @@ bool Renderer::afterPass(size_t pass, uint32_t samplesSoFar) {
   const bool judge = samplesSoFar >= rule.minSamples;
   if (!judge && !(options_.onProgress && samplesSoFar >= 2)) return true;
   const FilmMoments m = film_.moments();
+  WindowErrors errors(m, film_.width(), film_.height());  // shared by the decision and the forecast
   size_t remaining = active_.size();
   if (judge) {
-    remaining = markConverged(m, film_.width(), film_.height(), rule, active_);
+    remaining = markConverged(m, errors, rule, active_);
     samplesPlanned_ = samplesDone_.load() + int64_t(remaining) * (rs.spp - int64_t(samplesSoFar));
   }
   if (options_.onProgress) {
-    samplesExpected_ = std::min(samplesPlanned_.load(), samplesDone_.load() + forecastRemaining(m));
+    samplesExpected_ = std::min(samplesPlanned_.load(), samplesDone_.load() + forecastRemaining(m, errors));
     expectedKnown_ = true;
   } else {
     samplesExpected_ = samplesPlanned_.load();

@@ -106,7 +106,7 @@ class Renderer {
     return scene_.settings().targetError.has_value() || scene_.settings().sampler == SamplerType::Random;
   }
   // Adaptive: the samples the active pixels are expected to take still (error_estimate.h).
-  int64_t forecastRemaining(const FilmMoments& m) const;
+  int64_t forecastRemaining(const FilmMoments& m, WindowErrors& errors) const;
   bool shouldStop(bool firstPass) const;
   void report(int64_t samples, uint64_t rays);
   double elapsed() const;
