@@ -104,18 +104,15 @@ size_t markConverged(const FilmMoments& m, WindowErrors& errors, const AdaptiveR
       const size_t i = size_t(y) * width + x;
       goOn[i] = active[i] && (m.count[i] < std::max(2u, rule.minSamples) || !(errors.at(x, y) < rule.target));
     }
-  // Active: those and their 3x3 neighbourhood.
-  size_t remaining = 0;
+  // Active: those and their 3x3 neighbourhood (spread from the few that go on, late in a render).
+  std::fill(active.begin(), active.end(), uint8_t(0));
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      bool on = false;
-      for (int yy = std::max(0, y - 1); yy <= std::min(height - 1, y + 1) && !on; ++yy)
-        for (int xx = std::max(0, x - 1); xx <= std::min(width - 1, x + 1) && !on; ++xx)
-          on = goOn[size_t(yy) * width + xx] != 0;
-      active[size_t(y) * width + x] = on;
-      remaining += on;
+      if (!goOn[size_t(y) * width + x]) continue;
+      for (int yy = std::max(0, y - 1); yy <= std::min(height - 1, y + 1); ++yy)
+        for (int xx = std::max(0, x - 1); xx <= std::min(width - 1, x + 1); ++xx) active[size_t(yy) * width + xx] = 1;
     }
-  return remaining;
+  return size_t(std::count(active.begin(), active.end(), uint8_t(1)));
 }
 
 int64_t forecastRemainingSamples(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,
