@@ -67,6 +67,23 @@ FilmMoments Film::moments() const {
   return m;
 }
 
+void Film::updateMoments(FilmMoments& m, const std::vector<uint8_t>& changed) const {
+  if (m.count.empty()) {
+    m = moments();
+    return;
+  }
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      const size_t i = size_t(y) * size_t(width_) + size_t(x);
+      if (!changed[i]) continue;
+      const PixelMoment pm = moment(index(x, y));
+      m.mean[i] = pm.mean;
+      m.halfDiff[i] = pm.halfDiff;
+      m.count[i] = pm.count;
+    }
+}
+
 bool Film::isTileAligned(const TileRect& r) const {
   const auto onGrid = [&](int v, int edge) { return v == edge || v % tile_ == 0; };
   return r.x0 >= 0 && r.y0 >= 0 && r.x0 < r.x1 && r.y0 < r.y1 && r.x1 <= width_ && r.y1 <= height_ &&

@@ -56,6 +56,10 @@ class Film {
   // The current estimate (mean per pixel; pixels with no sample are black).
   FloatImage image() const;
   FilmMoments moments() const;
+  // Brings `m` (moments() of this film, earlier) up to date where changed[i] (row-major) is set:
+  // what an adaptive render needs after a pass that sampled only some pixels. An empty `m` is
+  // computed whole.
+  void updateMoments(FilmMoments& m, const std::vector<uint8_t>& changed) const;
   // Calls f(x, y, const PixelMoment&) for every pixel, tile by tile, under the film's lock: the
   // statistics without copying the film (the error estimate reads them so).
   template <class F>

@@ -258,8 +258,13 @@ bool Renderer::afterPass(size_t pass, uint32_t samplesSoFar) {
   const AdaptiveRule rule = adaptiveRule(rs);
   // Below the floor nothing is judged; a listener still gets a forecast once errors are known.
   const bool judge = samplesSoFar >= rule.minSamples;
-  if (!judge && !(options_.onProgress && samplesSoFar >= 2)) return true;
-  const FilmMoments m = film_.moments();
+  if (!judge && !(options_.onProgress && samplesSoFar >= 2)) {
+    moments_ = FilmMoments{};  // this pass's samples are not in it: computed whole next time
+    return true;
+  }
+  // Only the pixels this pass sampled (active_ as it was for the pass) have new moments.
+  film_.updateMoments(moments_, active_);
+  const FilmMoments& m = moments_;
   WindowErrors errors(m, film_.width(), film_.height());  // shared by the decision and the forecast
   size_t remaining = active_.size();
   if (judge) {

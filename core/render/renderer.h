@@ -122,6 +122,7 @@ class Renderer {
   std::atomic<uint64_t> rays_{0};
   std::atomic<bool> stopped_{false};
   std::vector<uint8_t> active_;  // per pixel; changed only between passes
+  FilmMoments moments_;          // adaptive: the film's moments as of the last pass (updateMoments)
   std::vector<ErrorSums> tileErrors_;  // per tile, as of its last pass (when honestEstimate())
   std::atomic<int64_t> samplesPlanned_{0};
   std::atomic<int64_t> samplesExpected_{0};

@@ -172,3 +172,30 @@ TEST(FilmTest, ErrorEstimateIsUnknownUntilEveryPixelHasTwoSamples) {
 
 }  // namespace
 }  // namespace specula
+
+namespace specula {
+namespace {
+
+TEST(FilmTest, UpdatedMomentsEqualFreshOnes) {
+  // An adaptive render updates only the pixels a pass sampled (Film::updateMoments).
+  const int w = 37, h = 21, ts = 16;
+  Film film(w, h, ts);
+  for (const TileRect& t : grid(w, h, ts)) addPass(film, t, 0, 2);
+  FilmMoments m;
+  film.updateMoments(m, {});  // empty: computed whole
+  ASSERT_EQ(m.count.size(), size_t(w) * h);
+  // A second pass over the tile at (16, 0) only: those pixels changed.
+  const TileRect t{16, 0, 32, 16};
+  addPass(film, t, 1, 3);
+  std::vector<uint8_t> changed(size_t(w) * h, 0);
+  for (int y = t.y0; y < t.y1; ++y)
+    for (int x = t.x0; x < t.x1; ++x) changed[size_t(y) * w + x] = 1;
+  film.updateMoments(m, changed);
+  const FilmMoments fresh = film.moments();
+  EXPECT_EQ(m.mean, fresh.mean);
+  EXPECT_EQ(m.halfDiff, fresh.halfDiff);
+  EXPECT_EQ(m.count, fresh.count);
+}
+
+}  // namespace
+}  // namespace specula
