@@ -36,8 +36,8 @@ void setRay(RTCRay& r, const Ray& ray, float tmin, float tmax) {
 }
 
 template <class Shape>
-SurfaceHit analyticSurface(const void* data, const HitRecord& hit, const Ray& ray, bool, bool) {
-  return static_cast<const ShapeGroup<Shape>*>(data)->shapes[hit.primID].surface(ray, hit.t);
+SurfaceHit analyticSurface(const void* data, const HitRecord& hit, const Ray& ray, bool tangents, bool uvs) {
+  return static_cast<const ShapeGroup<Shape>*>(data)->shapes[hit.primID].surface(ray, hit.t, tangents || uvs);
 }
 
 SurfaceHit meshSurface(const void* data, const HitRecord& hit, const Ray&, bool tangents, bool uvs) {

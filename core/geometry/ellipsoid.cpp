@@ -80,7 +80,7 @@ bool Ellipsoid::intersect(const Ray& ray, float tmin, float tmax, float& tHit) c
   return false;
 }
 
-SurfaceHit Ellipsoid::surface(const Ray& ray, float tHit) const {
+SurfaceHit Ellipsoid::surface(const Ray& ray, float tHit, bool parametric) const {
   SurfaceHit h;
   // Local hit on the unit sphere from the double root nearest the float tHit, reprojected (in
   // double). Re-solving matters far away: f + tHit d with the float tHit is only good to about
@@ -122,6 +122,7 @@ SurfaceHit Ellipsoid::surface(const Ray& ray, float tHit) const {
   h.ng = (nl > 0.0 && std::isfinite(nl)) ? Vec3(float(n[0] / nl), float(n[1] / nl), float(n[2] / nl))
                                          : safeNormalize(h.p - center_, Vec3(0.0f, 1.0f, 0.0f));
   h.ns = h.ng;
+  if (!parametric) return h;
 
   // uv as the unit sphere in the local frame: theta from local +y (axis 1), phi = atan2(z', x').
   const double theta = std::acos(std::clamp(pl[1], -1.0, 1.0));

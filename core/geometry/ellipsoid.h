@@ -18,7 +18,8 @@ class Ellipsoid {
   Ellipsoid(Vec3 center, Vec3 axis0, Vec3 axis1, Vec3 axis2);
   Bounds3 bounds() const;
   bool intersect(const Ray& ray, float tmin, float tmax, float& tHit) const;
-  SurfaceHit surface(const Ray& ray, float tHit) const;
+  // parametric: uv and dp/du, dp/dv too (what textures and normal maps read; see shape_list.h).
+  SurfaceHit surface(const Ray& ray, float tHit, bool parametric = true) const;
 
  private:
   Vec3 center_;

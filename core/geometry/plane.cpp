@@ -85,7 +85,7 @@ bool Plane::intersect(const Ray& ray, float tmin, float tmax, float& tHit) const
   return true;
 }
 
-SurfaceHit Plane::surface(const Ray& ray, float tHit) const {
+SurfaceHit Plane::surface(const Ray& ray, float tHit, bool) const {  // uv is cheap here: always
   SurfaceHit h;
   // Hit in double, snapped onto the plane, rounded once: the error is the final rounding only.
   double p[3];

@@ -18,7 +18,8 @@ class Plane {
   Plane(Vec3 point, Vec3 normal, Vec3 uAxis, Vec2 uvScale);
   Bounds3 bounds() const;
   bool intersect(const Ray& ray, float tmin, float tmax, float& tHit) const;
-  SurfaceHit surface(const Ray& ray, float tHit) const;
+  // parametric: uv and dp/du, dp/dv too (what textures and normal maps read; see shape_list.h).
+  SurfaceHit surface(const Ray& ray, float tHit, bool parametric = true) const;
   Vec3 normal() const { return n_; }
 
  private:

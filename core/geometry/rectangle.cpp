@@ -67,7 +67,7 @@ bool Rectangle::intersect(const Ray& ray, float tmin, float tmax, float& tHit) c
   return true;
 }
 
-SurfaceHit Rectangle::surface(const Ray& ray, float tHit) const {
+SurfaceHit Rectangle::surface(const Ray& ray, float tHit, bool) const {  // uv is cheap here: always
   SurfaceHit h;
   double q[3];
   for (int i = 0; i < 3; ++i) q[i] = double(ray.o[i]) + double(tHit) * ray.d[i] - corner_[i];

@@ -16,7 +16,8 @@ class Rectangle {
   Rectangle(Vec3 corner, Vec3 edgeU, Vec3 edgeV);
   Bounds3 bounds() const;
   bool intersect(const Ray& ray, float tmin, float tmax, float& tHit) const;
-  SurfaceHit surface(const Ray& ray, float tHit) const;
+  // parametric: uv and dp/du, dp/dv too (what textures and normal maps read; see shape_list.h).
+  SurfaceHit surface(const Ray& ray, float tHit, bool parametric = true) const;
   Vec3 corner() const { return corner_; }
   Vec3 edgeU() const { return eu_; }
   Vec3 edgeV() const { return ev_; }

@@ -8,7 +8,9 @@
 //   explicit Shape(const Desc&);
 //   Bounds3 bounds() const;
 //   bool intersect(const Ray&, float tmin, float tmax, float& tHit) const;
-//   SurfaceHit surface(const Ray&, float tHit) const;
+//   SurfaceHit surface(const Ray&, float tHit, bool parametric = true) const;
+//                                       parametric false: uv and tangents may be left unset (hasUV
+//                                       false); the sphere and the ellipsoid then skip their trigonometry
 // Triangle meshes are Embree's own triangles, one geometry per mesh (MeshDesc).
 //
 // A new analytic primitive is its own header and source, one entry below, and its parser in

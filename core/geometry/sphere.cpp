@@ -49,7 +49,7 @@ bool Sphere::intersect(const Ray& ray, float tmin, float tmax, float& tHit) cons
   return false;
 }
 
-SurfaceHit Sphere::surface(const Ray& ray, float tHit) const {
+SurfaceHit Sphere::surface(const Ray& ray, float tHit, bool parametric) const {
   SurfaceHit h;
   // Hit relative to the centre, in double, from the root nearest the float tHit (re-solved: the float
   // tHit itself is only good to eps |o - c| along the ray); a grazing ray whose double discriminant
@@ -79,6 +79,7 @@ SurfaceHit Sphere::surface(const Ray& ray, float tHit) const {
   const double inv = 1.0 / double(radius_);
   h.ng = safeNormalize(Vec3(float(ld[0] * inv), float(ld[1] * inv), float(ld[2] * inv)), Vec3(0.0f, 1.0f, 0.0f));
   h.ns = h.ng;
+  if (!parametric) return h;
 
   // Spherical coordinates about +y: theta from +y, phi = atan2(z, x) in [0, 2 pi).
   const float cosTheta = std::clamp(float(ld[1] * inv), -1.0f, 1.0f);

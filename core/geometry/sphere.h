@@ -17,7 +17,8 @@ class Sphere {
   Bounds3 bounds() const;
   // Nearest t in (tmin, tmax) where the ray meets the surface.
   bool intersect(const Ray& ray, float tmin, float tmax, float& tHit) const;
-  SurfaceHit surface(const Ray& ray, float tHit) const;
+  // parametric: uv and dp/du, dp/dv too (what textures and normal maps read; see shape_list.h).
+  SurfaceHit surface(const Ray& ray, float tHit, bool parametric = true) const;
   Vec3 center() const { return center_; }
   float radius() const { return radius_; }
 
