@@ -19,6 +19,12 @@ add_executable(embree_baseline embree_baseline.cpp)
 target_link_libraries(embree_baseline PRIVATE specula_api)
 target_compile_definitions(embree_baseline PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The same for soft shadows (docs/performance.md, "Soft shadows" under "Against bare Embree"): spheres,
+# rectangles and an area light, with glass and a mirror in the second scene.
+add_executable(embree_soft_shadow_baseline embree_soft_shadow_baseline.cpp)
+target_link_libraries(embree_soft_shadow_baseline PRIVATE specula_api)
+target_compile_definitions(embree_soft_shadow_baseline PRIVATE SPECULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(light_sampler_bench light_sampler_bench.cpp)
 target_link_libraries(light_sampler_bench PRIVATE specula_core benchmark::benchmark)
 

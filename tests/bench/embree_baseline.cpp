@@ -23,6 +23,7 @@
 #include "core/render/sampler.h"
 #include "core/shading/shading_normal.h"
 #include "core/render/renderer.h"
+#include "bare_packet.h"
 
 namespace {
 
@@ -90,22 +91,8 @@ struct Baseline {
 
   // Camera rays of up to 8 pixels in one coherent rtcIntersect8 packet, then each shaded.
   void tracePacket(const Ray* r, int count, float* out, uint64_t& rays) const {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit8 rh;
-    alignas(32) int valid[8];
-    for (int i = 0; i < 8; ++i) {
-      const Ray& ri = r[i < count ? i : 0];
-      valid[i] = i < count ? -1 : 0;
-      rh.ray.org_x[i] = ri.o.x; rh.ray.org_y[i] = ri.o.y; rh.ray.org_z[i] = ri.o.z;
-      rh.ray.dir_x[i] = ri.d.x; rh.ray.dir_y[i] = ri.d.y; rh.ray.dir_z[i] = ri.d.z;
-      rh.ray.tnear[i] = 0.0f; rh.ray.tfar[i] = kInf; rh.ray.time[i] = 0.0f;
-      rh.ray.mask[i] = 0xffffffffu; rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
-      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-    }
-    rtcIntersect8(valid, scene, &ctx, &rh);
-    rays += unsigned(count);
+    specula::bench::intersectCameraPacket(scene, r, count, rh, rays);
     for (int i = 0; i < count; ++i)
       out[i] = shade(r[i].d, rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i], 0, 1.0f, rays);
   }
