@@ -1,8 +1,9 @@
 #pragma once
 // Linear float film: per pixel the sum of radiance samples, the luminance sum of the odd-indexed
 // samples (even and odd halves give an honest error estimate, see error_estimate.h) and the sample
-// count; for the ratio estimator also the sums of ratio_estimator.h, which the pixel's value uses. Tiles add whole passes, in pass order, so the result does not depend on thread count,
-// and readers never see part of a tile.
+// count; for the ratio estimator also the sums of ratio_estimator.h, which the pixel's value uses.
+// Tiles add whole passes, in pass order, so the result does not depend on thread count, and readers
+// never see part of a tile.
 #include <algorithm>
 #include <cstdint>
 #include <mutex>
@@ -123,10 +124,10 @@ class Film {
     PixelMoment pm;
     pm.count = p.count;
     if (pm.count == 0) return pm;
-    pm.mean = luminance(total(i)) / float(pm.count);
+    const float lum = luminance(p.sum);
+    pm.mean = (ratio_.empty() ? lum : luminance(total(i))) / float(pm.count);
     if (pm.count < 2) return pm;
     // Samples of a pixel are indexed 0..c-1: (c + 1) / 2 even ones, c / 2 odd ones.
-    const float lum = luminance(p.sum);
     float odd = p.lumOdd, even = lum - odd;
     if (!ratio_.empty()) {
       const RatioHalves h = ratioHalves(lum, p.lumOdd, ratio_[i]);

@@ -117,6 +117,19 @@ bool Renderer::shouldStop(bool firstPass) const {
   if (clamped == c) ratio.add(terms, sample & 1u);
 }
 
+// One camera sample into the pixel's sums: radiance(terms) traces it, with somewhere for the ratio
+// estimator's terms when that is on (else null). Both tile loops take their samples through here.
+template <class Radiance>
+[[gnu::always_inline]] inline void Renderer::addSample(PixelSums& px, uint32_t sample, Radiance&& radiance) const {
+  if (!ratio()) {
+    px.add(radiance(nullptr), sample);
+    return;
+  }
+  RatioTerms terms;
+  const Color c = radiance(&terms);
+  px.add(c, terms, sample);
+}
+
 [[gnu::always_inline]] inline void Renderer::store(const PixelSums& px, size_t i, uint32_t count,
                                                    TileBuffers& buf) const {
   buf.sums[i] = px.sum;
@@ -154,13 +167,7 @@ void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& b
       PixelSums px;
       for (uint32_t s = pass.first; s < pass.first + pass.count; ++s) {
         const PixelSampler sampler = pixelSampler(pixel, s);
-        if (!ratio()) {
-          px.add(integrator.radiance(cameraRay(x, y, sampler), sampler, stats), s);
-          continue;
-        }
-        RatioTerms terms;
-        const Color c = integrator.radiance(cameraRay(x, y, sampler), sampler, stats, &terms);
-        px.add(c, terms, s);
+        addSample(px, s, [&](RatioTerms* t) { return integrator.radiance(cameraRay(x, y, sampler), sampler, stats, t); });
       }
       store(px, i, pass.count, buf);
     }
@@ -197,13 +204,7 @@ void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuf
         scene_.embree().intersectCameraPacket(camRays, lanes, recs, hits);
         for (int l = 0; l < lanes; ++l) {
           const HitRecord* hit = hits[l] ? &recs[l] : nullptr;
-          if (!ratio()) {
-            px[l].add(integrator.radiance(camRays[l], hit, samplers[l], stats), s);
-            continue;
-          }
-          RatioTerms terms;
-          const Color c = integrator.radiance(camRays[l], hit, samplers[l], stats, &terms);
-          px[l].add(c, terms, s);
+          addSample(px[l], s, [&](RatioTerms* t) { return integrator.radiance(camRays[l], hit, samplers[l], stats, t); });
         }
       }
       for (int l = 0; l < lanes; ++l) store(px[l], size_t(y - tile.y0) * w + (xs[l] - tile.x0), pass.count, buf);

@@ -86,6 +86,8 @@ class Renderer {
     void add(Color c, const RatioTerms& terms, uint32_t sample);
   };
   bool ratio() const { return scene_.settings().directEstimator == DirectEstimator::Ratio; }
+  template <class Radiance>
+  void addSample(PixelSums& px, uint32_t sample, Radiance&& radiance) const;
   // The pixel's sums of a pass into the tile's buffers.
   void store(const PixelSums& px, size_t i, uint32_t count, TileBuffers& buf) const;
   // What both tile paths share per sample: the sampler of (pixel, sample) and its camera ray.

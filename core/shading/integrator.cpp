@@ -147,24 +147,28 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
         const Vec3 wi = s.wi;
         const float cosS = dot(sh.nsF, wi);
         if (cosS <= 0.0f) continue;
-        if (analytic) unshadowed += cosS * s.scale;
+        const float cosWeight = cosS * s.scale;
+        if (analytic) unshadowed += cosWeight;
         // Light from behind the geometric surface is cut off, except at a lifted shading point of a
         // smooth mesh, where the shadow ray decides (setShadowOrigin).
         if (dot(sh.ngF, wi) <= 0.0f && !sh.lifted) continue;
         const float v = s.atInfinity ? visibilityAlong(sh, wi, stats) : visibilityTo(sh, s.point, stats);
         if (v <= 0.0f) continue;
-        acc += brdf(wi) * s.radiance * (cosS * s.scale * v);
-        if (analytic) shadowed += cosS * s.scale * v;
+        acc += brdf(wi) * s.radiance * (cosWeight * v);
+        if (analytic) shadowed += cosWeight * v;
       }
       if constexpr (Light::kAnalytic) {  // only these samplers have the closed form
-        if (analytic && controlVariate) {
-          acc += diffuse * light.radiance * (float(at.unshadowedCosine(sh.nsF)) * float(count) - unshadowed);
-        } else if (analytic) {
-          const Color seen = diffuse * light.radiance * weight;  // what the pixel takes of it
-          const float w = luminance(seen);
-          ratio->shadowed += seen * (shadowed / float(count));
-          ratio->unshadowed += w * (unshadowed / float(count));
-          ratio->analytic += w * float(at.unshadowedCosine(sh.nsF));
+        if (analytic) {
+          const float closedForm = float(at.unshadowedCosine(sh.nsF));
+          if (controlVariate) {
+            acc += diffuse * light.radiance * (closedForm * float(count) - unshadowed);
+          } else {
+            const Color seen = diffuse * light.radiance * weight;  // what the pixel takes of it
+            const float w = luminance(seen);
+            ratio->shadowed += seen * (shadowed / float(count));
+            ratio->unshadowed += w * (unshadowed / float(count));
+            ratio->analytic += w * closedForm;
+          }
         }
       }
       sum += Light::kDelta ? acc : acc / float(count);

@@ -1,6 +1,6 @@
 #pragma once
-// The bare-Embree baselines' camera packets: up to 8 rays loaded into one RTCRayHit8 for a coherent
-// rtcIntersect8, as Specula's renderer traces camera rays (EmbreeScene::intersectCameraPacket).
+// The bare-Embree baselines' ray queries: camera packets (up to 8 rays in one coherent rtcIntersect8,
+// as Specula's renderer traces camera rays, EmbreeScene::intersectCameraPacket) and single rays.
 #include <embree3/rtcore.h>
 
 #include <cstdint>
@@ -33,6 +33,18 @@ inline void intersectCameraPacket(RTCScene scene, const Ray* r, int count, RTCRa
   loadCameraPacket(r, count, rh, valid);
   rtcIntersect8(valid, scene, &ctx, &rh);
   rays += unsigned(count);
+}
+
+// One ray's closest hit in (0, tmax) (coherent: a camera ray); rays counts it.
+inline void intersectOne(RTCScene scene, Vec3 o, Vec3 d, float tmax, bool coherent, RTCRayHit& rh, uint64_t& rays) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rh.ray = {o.x, o.y, o.z, 0.0f, d.x, d.y, d.z, 0.0f, tmax, 0xffffffffu, 0, 0};
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene, &ctx, &rh);
+  ++rays;
 }
 
 }  // namespace specula::bench

@@ -149,15 +149,8 @@ class WhittedTracer {
 
   float trace(Vec3 o, Vec3 d, int depth, float weight, uint32_t pathId, const specula::PixelSampler& sampler,
               uint64_t& rays) const {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    if (depth == 0) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit rh;
-    rh.ray = {o.x, o.y, o.z, 0.0f, d.x, d.y, d.z, 0.0f, kInf, 0xffffffffu, 0, 0};
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_, &ctx, &rh);
-    ++rays;
+    specula::bench::intersectOne(scene_, o, d, kInf, depth == 0, rh, rays);
     const HitRec h{rh.hit.geomID, rh.hit.primID, rh.ray.tfar, rh.hit.u, rh.hit.v};
     return shade(o, d, h, depth, weight, pathId, sampler, rays);
   }
@@ -283,11 +276,7 @@ class WhittedTracer {
     float tmax = kShadowTMax, t = 1.0f;
     for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
       RTCRayHit rh;
-      rh.ray = {o.x, o.y, o.z, 0.0f, dir.x, dir.y, dir.z, 0.0f, tmax, 0xffffffffu, 0, 0};
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(scene_, &ctx, &rh);
-      ++rays;
+      specula::bench::intersectOne(scene_, o, dir, tmax, false, rh, rays);
       // A light is never in the way: the ray stops before the plane of the light it aims at.
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.hit.geomID == lightsId_) return t;
       const Surface s = surface(o, dir, {rh.hit.geomID, rh.hit.primID, rh.ray.tfar, rh.hit.u, rh.hit.v});

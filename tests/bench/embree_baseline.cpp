@@ -78,14 +78,8 @@ struct Baseline {
   // light-facing tests, so both trace exactly the same rays (the counts are compared). Shading
   // is trivial: grey Lambert, no BRDF, no textures, no sample clamping.
   float trace(Vec3 o, Vec3 d, int depth, float weight, uint64_t& rays) const {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    if (depth == 0) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit rh;
-    rh.ray = {o.x, o.y, o.z, 0.0f, d.x, d.y, d.z, 0.0f, kInf, 0xffffffffu, 0, 0};
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &ctx, &rh);
-    ++rays;
+    specula::bench::intersectOne(scene, o, d, kInf, depth == 0, rh, rays);
     return shade(d, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, depth, weight, rays);
   }
 

@@ -66,14 +66,15 @@ double processCpuSeconds() {
 // ---------------------------------------------------------------------------------------------
 // Options
 
-// The direct-light estimators by their scene-format names.
+// The direct-light estimators by their scene-format names, and what the tables add to a label.
 struct EstimatorName {
   const char* name;
   DirectEstimator estimator;
+  const char* label;
 };
-constexpr EstimatorName kEstimators[] = {{"sampled", DirectEstimator::Sampled},
-                                         {"control_variate", DirectEstimator::ControlVariate},
-                                         {"ratio", DirectEstimator::Ratio}};
+constexpr EstimatorName kEstimators[] = {{"sampled", DirectEstimator::Sampled, ""},
+                                         {"control_variate", DirectEstimator::ControlVariate, " cv"},
+                                         {"ratio", DirectEstimator::Ratio, " ratio"}};
 
 struct Options {
   std::vector<std::string> scenes{"area_plane", "soft_shadows", "glass_mirror"};
@@ -358,11 +359,12 @@ const char* samplerName(SamplerType s) {
   return s == SamplerType::Random ? "random" : s == SamplerType::Stratified ? "stratified" : "sobol";
 }
 const char* lightName(LightSampling l) { return l == LightSampling::SolidAngle ? "solid_angle" : "area"; }
-const char* estimatorName(DirectEstimator e) {
+const EstimatorName& estimatorEntry(DirectEstimator e) {
   for (const EstimatorName& n : kEstimators)
-    if (n.estimator == e) return n.name;
-  return "?";
+    if (n.estimator == e) return n;
+  return kEstimators[0];  // every estimator is listed
 }
+const char* estimatorName(DirectEstimator e) { return estimatorEntry(e).name; }
 
 // The high-spp reference: two independent halves (seeds 1001 and 1002, never used by the
 // measured renders), averaged; rel RMSE of the average ~ rms(A - B) / 2 / mean.
@@ -470,9 +472,7 @@ struct Measurement {
   double medianCpu() const { return medianOf(cpus); }
   std::string label() const {
     const std::string base = std::string(samplerName(config.sampler)) + " " + lightName(config.light) +
-                             (config.estimator == DirectEstimator::ControlVariate ? " cv"
-                              : config.estimator == DirectEstimator::Ratio        ? " ratio"
-                                                                                  : "");
+                             estimatorEntry(config.estimator).label;
     return config.mode == "adaptive" ? "adaptive " + base : base;
   }
 };
