@@ -102,7 +102,9 @@ size_t markConverged(const FilmMoments& m, WindowErrors& errors, const AdaptiveR
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const size_t i = size_t(y) * width + x;
-      goOn[i] = active[i] && (m.count[i] < std::max(2u, rule.minSamples) || !(errors.at(x, y) < rule.target));
+      const uint32_t n = m.count[i];
+      const double bar = n < rule.trustedSamples ? rule.target * n / rule.trustedSamples : rule.target;
+      goOn[i] = active[i] && (n < std::max(2u, rule.minSamples) || !(errors.at(x, y) < bar));
     }
   // Active: those and their 3x3 neighbourhood (spread from the few that go on, late in a render).
   std::fill(active.begin(), active.end(), uint8_t(0));
@@ -132,10 +134,17 @@ int64_t forecastRemainingSamples(const FilmMoments& m, WindowErrors& errors, con
     double need = double(last);  // unknown error (fewer than 2 samples): the most it may take
     if (n >= 2) {
       const double rel = errors.at(int(i % size_t(width)), int(i / size_t(width)));
-      need = std::max(double(rule.minSamples), double(n) * (rel / rule.target) * (rel / rule.target));
+      need = double(n) * (rel / rule.target) * (rel / rule.target);
+      // Below trustedSamples the bar is target x m / T: e sqrt(n / m) < target m / T first holds at
+      // m = (e sqrt(n) T / target)^(2/3), which meets the formula above at m = T.
+      const double t = double(rule.trustedSamples);
+      if (need < t) need = std::cbrt(need * t * t);
+      need = std::max(double(rule.minSamples), need);
     }
-    // Pixels are judged only at the end of a pass: the first pass end at or after the need.
-    const auto end = std::lower_bound(passEnds.begin(), passEnds.end(), uint32_t(std::min(need, double(last))));
+    // Pixels are judged only at the end of a pass: the first pass end at or after the need (rounded
+    // up, less a rounding's worth: an estimate that is a pass end to float precision is that end).
+    const double at = std::ceil(std::min(need, double(last)) * (1 - 1e-6));
+    const auto end = std::lower_bound(passEnds.begin(), passEnds.end(), uint32_t(at));
     const uint32_t stop = end == passEnds.end() ? last : *end;
     if (stop > n) remaining += stop - n;
   }

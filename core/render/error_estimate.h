@@ -35,12 +35,16 @@ ImageErrorEstimate estimateImageError(const Film& film);  // the whole film
 struct AdaptiveRule {
   double target = 0;
   uint32_t minSamples = 0;
+  // Below this many samples a pixel stops only under target x count / trustedSamples: an estimate
+  // from few samples misses rare events (a light sample occluded one time in twenty) more often.
+  uint32_t trustedSamples = 0;
 };
 
 // Adaptive sampling decision. A pixel's error is the 5x5 average of (A - B)^2 / 4 (one degree of
 // freedom per pixel is too noisy alone), over the image's mean luminance: the same absolute error
 // everywhere, which is what lowers the image's relative RMSE fastest, and black pixels need no
-// impossible relative error. A pixel is converged when that is below rule.target and it has
+// impossible relative error. A pixel is converged when that is below rule.target (with n <
+// rule.trustedSamples samples, below rule.target x n / rule.trustedSamples) and it has
 // rule.minSamples or more; every pixel next to one that is not (its 3x3 neighbourhood) stays or
 // becomes active again, so a penumbra pixel whose first samples all agreed is not left while its
 // neighbours still disagree. Updates `active` (1: sample on) and returns how many are active.
@@ -68,7 +72,8 @@ size_t markConverged(const FilmMoments& m, WindowErrors& errors, const AdaptiveR
 // How many more samples the active pixels will take before they converge, from each pixel's
 // estimated error and its decay as 1/sqrt(n): a pixel at error e (relative to the image's mean
 // luminance, as markConverged has it) after n samples needs
-// about n (e / target)^2, at least minSamples, and stops at the first pass end (passEnds: the
+// about n (e / target)^2 (below trustedSamples, where its bar is tighter, (n (e / target)^2 T^2)^(1/3)
+// with T = trustedSamples), at least minSamples, and stops at the first pass end (passEnds: the
 // cumulative sample counts at which pixels are judged, ascending, the last being spp) at or after
 // that. A pixel with fewer than 2 samples is assumed to take them all.
 int64_t forecastRemainingSamples(const FilmMoments& m, int width, int height, const AdaptiveRule& rule,

@@ -233,12 +233,19 @@ bool Renderer::estimateAfter(size_t pass) const {
 
 namespace {
 
-// Adaptive sampling: 8 samples (4 per replicate) before any pixel is judged. Measured on
-// tests/bench/scenes/soft_shadows_large.json (docs/bench/README.md): 16 spent most of the time
-// where nothing was left to learn, 4 judged on estimates too noisy to stop on.
+// Adaptive sampling: how many samples every pixel takes before any is judged, and below how many a
+// pixel must beat a proportionally tighter bar. Measured on tests/bench/scenes (docs/bench/README.md,
+// "Adaptive sampling's floor"). With the direct light sampled: 8 (4 per replicate); 16 spent most
+// of the time where nothing was left to learn, 2 and 4 judged on estimates too noisy to stop on.
+// With the diffuse light in closed form (control variate, ratio) lit and umbra pixels have no
+// light-sampling noise left and their first two samples (one per replicate) already show it: 2,
+// with the bar at target x n / 8 until 8, so that an outer-penumbra pixel whose few samples all saw
+// the light is not left on that alone.
 constexpr uint32_t kAdaptiveFloor = 8;
+constexpr uint32_t kAdaptiveFloorClosedForm = 2;
 AdaptiveRule adaptiveRule(const RenderSettings& rs) {
-  return {*rs.targetError, std::min<uint32_t>(uint32_t(rs.spp), kAdaptiveFloor)};
+  const uint32_t floor = rs.directEstimator == DirectEstimator::Sampled ? kAdaptiveFloor : kAdaptiveFloorClosedForm;
+  return {*rs.targetError, std::min<uint32_t>(uint32_t(rs.spp), floor), kAdaptiveFloor};
 }
 
 }  // namespace

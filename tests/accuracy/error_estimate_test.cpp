@@ -1,7 +1,7 @@
 // The renderer's own error estimate is honest: on a soft-shadow scene its relative RMSE estimate
 // is within a factor of 1.5 of the true relative RMSE against a high-spp reference, for random
-// sampling and for adaptive renders with every sampler; adaptive sampling reaches its target
-// with fewer samples.
+// sampling and for adaptive renders with every sampler and direct-light estimator; adaptive
+// sampling reaches its target with fewer samples.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,6 +99,42 @@ TEST(ErrorEstimateTest, AdaptiveRendersReachTheirTargetWithFewerSamplesAndReport
   }
 }
 
+// With the diffuse light in closed form (control variate, ratio estimator) a pixel is judged from
+// its first 2 samples, one per replicate, instead of 8 (core/render/renderer.cpp, kAdaptiveFloor):
+// the estimate must stay as honest, and the image within its target, from there.
+TEST(ErrorEstimateTest, ClosedFormAdaptiveRendersAreJudgedFromTwoSamplesAndReportHonestly) {
+  const int64_t pixels = 48 * 36;
+  for (DirectEstimator e : {DirectEstimator::Sampled, DirectEstimator::ControlVariate, DirectEstimator::Ratio}) {
+    SceneDesc d = softShadowScene();
+    d.render.spp = 64;
+    d.render.sampler = SamplerType::Sobol;
+    d.render.directEstimator = e;
+    d.render.targetError = 10.0f;  // every pixel converged at the first judgement
+    EXPECT_EQ(test::render(d).stats.samples, pixels * (e == DirectEstimator::Sampled ? 8 : 2)) << int(e);
+  }
+  for (DirectEstimator e : {DirectEstimator::ControlVariate, DirectEstimator::Ratio}) {
+    for (float target : {0.1f, 0.05f, 0.02f}) {
+      SceneDesc d = softShadowScene();
+      d.render.spp = 2048;
+      d.render.sampler = SamplerType::Sobol;
+      d.render.directEstimator = e;
+      d.render.targetError = target;
+      const test::RenderResult r = test::render(d);
+      const double truth = trueRelativeRmse(r.image, reference());
+      const double est = r.stats.estimatedRelError;
+      SCOPED_TRACE("estimator " + std::to_string(int(e)) + " target " + std::to_string(target) + ": estimate " +
+                   std::to_string(est) + " true " + std::to_string(truth) + " samples/pixel " +
+                   std::to_string(double(r.stats.samples) / double(pixels)));
+      EXPECT_LT(r.stats.samples, pixels * 2048 / 2);
+      EXPECT_GT(est, truth / 1.5);
+      EXPECT_LT(est, truth * 1.5);
+      EXPECT_LT(truth, 1.3 * target);
+      RecordProperty("estimator_" + std::to_string(int(e)) + "_target_" + std::to_string(target),
+                     "estimate " + std::to_string(est) + " true " + std::to_string(truth));
+    }
+  }
+}
+
 // Two small spheres on a floor under a square light, most of the image fully lit: the noise is in
 // the penumbrae and along the silhouettes, where adaptive sampling exists for (a small version of
 // tests/bench/scenes/soft_shadows_large.json).
@@ -119,25 +155,29 @@ TEST(ErrorEstimateTest, AdaptiveBeatsUniformSamplingWhereTheNoiseIsLocal) {
   refDesc.render.seed = 999;
   const FloatImage ref = test::render(refDesc).image;
   const int64_t pixels = 96 * 72;
-  for (float target : {0.1f, 0.04f}) {
-    SceneDesc d = mostlyLitScene();
-    d.render.spp = 512;
-    d.render.targetError = target;
-    const test::RenderResult r = test::render(d);
-    const double truth = trueRelativeRmse(r.image, ref);
-    // Uniform sampling with as many samples in all (rounded up).
-    SceneDesc f = mostlyLitScene();
-    f.render.spp = int((r.stats.samples + pixels - 1) / pixels);
-    const double fixedTruth = trueRelativeRmse(test::render(f).image, ref);
-    SCOPED_TRACE("target " + std::to_string(target) + ": adaptive " + std::to_string(truth) + " (estimate " +
-                 std::to_string(r.stats.estimatedRelError) + "), fixed " + std::to_string(f.render.spp) +
-                 " spp " + std::to_string(fixedTruth));
-    EXPECT_LT(truth, 0.75 * fixedTruth);
-    EXPECT_GT(r.stats.estimatedRelError, truth / 1.3);
-    EXPECT_LT(r.stats.estimatedRelError, truth * 1.3);
-    RecordProperty("target_" + std::to_string(target), "adaptive " + std::to_string(truth) + " fixed " +
-                                                          std::to_string(fixedTruth) + " at " +
-                                                          std::to_string(f.render.spp) + " spp");
+  for (DirectEstimator e : {DirectEstimator::Sampled, DirectEstimator::Ratio}) {
+    for (float target : {0.1f, 0.04f}) {
+      SceneDesc d = mostlyLitScene();
+      d.render.spp = 512;
+      d.render.targetError = target;
+      d.render.directEstimator = e;
+      const test::RenderResult r = test::render(d);
+      const double truth = trueRelativeRmse(r.image, ref);
+      // Uniform sampling with as many samples in all (rounded up), the same estimator.
+      SceneDesc f = mostlyLitScene();
+      f.render.directEstimator = e;
+      f.render.spp = int((r.stats.samples + pixels - 1) / pixels);
+      const double fixedTruth = trueRelativeRmse(test::render(f).image, ref);
+      const std::string what = "estimator " + std::to_string(int(e)) + " target " + std::to_string(target) +
+                               ": adaptive " + std::to_string(truth) + " (estimate " +
+                               std::to_string(r.stats.estimatedRelError) + "), fixed " +
+                               std::to_string(f.render.spp) + " spp " + std::to_string(fixedTruth);
+      SCOPED_TRACE(what);
+      EXPECT_LT(truth, 0.75 * fixedTruth);
+      EXPECT_GT(r.stats.estimatedRelError, truth / 1.3);
+      EXPECT_LT(r.stats.estimatedRelError, truth * 1.3);
+      RecordProperty("estimator_" + std::to_string(int(e)) + "_target_" + std::to_string(target), what);
+    }
   }
 }
 

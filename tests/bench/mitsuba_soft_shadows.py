@@ -148,8 +148,9 @@ def specula_curves(path, scene_name, column="time_s"):
             if row["scene"] != scene_name or row["mode"] not in ("fixed", "adaptive"):
                 continue
             label = ("adaptive " if row["mode"] == "adaptive" else "") + f"{row['sampler']} {row['light_sampling']}"
-            if row.get("direct_estimator") == "control_variate":
-                label += " cv"
+            estimator = row.get("direct_estimator", "sampled")
+            if estimator != "sampled":  # each estimator its own curve, all of them candidates for best
+                label += " cv" if estimator == "control_variate" else f" {estimator}"
             curves.setdefault(label, []).append((float(row[column]), float(row["rel_rmse"])))
     return curves
 

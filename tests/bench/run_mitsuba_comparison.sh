@@ -6,7 +6,7 @@
 #   2. runs tests/bench/mitsuba_soft_shadows.py (2 threads) against the same reference into
 #      docs/bench/mitsuba_SCENE.csv, then prints the time ratio at equal error.
 # SCENE is soft_shadows (160x120, every configuration) or soft_shadows_large (512x384: Specula's
-# sobol fixed and adaptive with the sampled and the ratio estimators, Mitsuba's independent and
+# sobol fixed and adaptive with each direct-light estimator, Mitsuba's independent and
 # multijitter samplers, 128 spp at most, so that the run takes minutes, not an hour).
 # Not run by CI. Mitsuba comes from PyPI into a venv (default /tmp/mitsuba-venv).
 # Usage: tests/bench/run_mitsuba_comparison.sh [--reps N]   (env: SCENE, VENV, THREADS, BUILD)
@@ -24,7 +24,7 @@ case "$SCENE" in
     MITSUBA_ARGS=() ;;
   soft_shadows_large)
     SPECULA_CSV=docs/bench/mitsuba_comparison_specula_large.csv
-    SPECULA_ARGS=(--samplers sobol --estimators sampled,ratio --max-spp 128)
+    SPECULA_ARGS=(--samplers sobol --estimators sampled,ratio,control_variate --max-spp 128)
     MITSUBA_ARGS=(--samplers independent,multijitter --max-spp 128 --validate-spp 1024) ;;
   *) echo "run_mitsuba_comparison: unknown SCENE $SCENE" >&2; exit 2 ;;
 esac

@@ -38,5 +38,28 @@ TEST(AdaptiveForecastTest, BoundedByTheFloorAndBySpp) {
   EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 1, 0.0f), 4, 4, {0.05, 16}, active, kPassEnds), 16 * 63);
 }
 
+// Below trustedSamples (T) a pixel stops only under target x n / T (the closed-form estimators'
+// floor of 2, core/render/renderer.cpp), and the forecast follows the same bar.
+TEST(AdaptiveForecastTest, FewSamplesMustBeatATighterBar) {
+  const AdaptiveRule trusting{0.05, 2}, wary{0.05, 2, 8};
+  auto activeAfter = [](const FilmMoments& m, const AdaptiveRule& rule) {
+    std::vector<uint8_t> active(16, 1);
+    return markConverged(m, 4, 4, rule, active);
+  };
+  // e = 0.02 after 2 samples: below 0.05, above its bar 0.05 x 2 / 8 = 0.0125.
+  EXPECT_EQ(activeAfter(uniform(4, 4, 2, 0.04f), trusting), 0u);
+  EXPECT_EQ(activeAfter(uniform(4, 4, 2, 0.04f), wary), 16u);
+  EXPECT_EQ(activeAfter(uniform(4, 4, 2, 0.02f), wary), 0u);   // e = 0.01: below the bar
+  EXPECT_EQ(activeAfter(uniform(4, 4, 4, 0.06f), wary), 16u);  // e = 0.03 > 0.05 x 4 / 8
+  EXPECT_EQ(activeAfter(uniform(4, 4, 8, 0.08f), wary), 0u);   // e = 0.04 at 8: the plain target
+  const std::vector<uint32_t> ends = {2, 4, 8, 16, 32, 64};
+  std::vector<uint8_t> active(16, 1);
+  // e = 0.02 at 2: (2 x 0.16 x 64)^(1/3) = 2.74, judged at 4 (there e = 0.014 < 0.025): 2 more.
+  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 2, 0.04f), 4, 4, wary, active, ends), 16 * 2);
+  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 2, 0.04f), 4, 4, trusting, active, ends), 0);
+  // e = 0.1 at 2: n (e / target)^2 = 8 = T, where both bars meet: 6 more.
+  EXPECT_EQ(forecastRemainingSamples(uniform(4, 4, 2, 0.2f), 4, 4, wary, active, ends), 16 * 6);
+}
+
 }  // namespace
 }  // namespace specula
