@@ -66,6 +66,28 @@ ServerProcess* byPid(std::vector<std::unique_ptr<ServerProcess>>& rs, pid_t pid)
   return nullptr;
 }
 
+// Stops `replica` (SIGSTOP) while it holds a running piece of job `id` as `owner`: a statement it
+// had sent (a commit) still completes, so the piece is looked up once those have; stopped between
+// two pieces, it is woken and stopped again. The piece's index and epoch, or idx -1 if it never
+// was inside one in ten tries (the replica is left running then).
+struct HeldPiece {
+  int64_t idx = -1, epoch = -1;
+};
+HeldPiece stopInsideAPiece(cluster::PgConnection& db, ServerProcess& replica, const std::string& id,
+                           const std::string& owner) {
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    replica.signal(SIGSTOP);
+    std::this_thread::sleep_for(milliseconds(300));
+    const cluster::PgResult claim = db.exec(
+        "SELECT idx, epoch FROM specula_pieces WHERE job_id = $1 AND owner = $2 AND state = 'running' LIMIT 1",
+        {id, owner});
+    if (claim.rows() == 1) return {claim.int64(0, 0), claim.int64(0, 1)};
+    replica.signal(SIGCONT);
+    std::this_thread::sleep_for(milliseconds(200));
+  }
+  return {};
+}
+
 class Cluster : public ReplicaCluster {};
 
 // Three replicas cutting frames into pieces of 4096, 30000 and (one piece) 10^9 pixels: every
@@ -136,6 +158,9 @@ TEST_F(Cluster, KillNineOfTheReplicaHoldingAPiece) {
   ASSERT_TRUE(eventually([&] { return !(owner = runningOwner(conn, id)).empty(); }, seconds(30)));
   ServerProcess* victim = byPid(rs, replicaPid(owner));
   ASSERT_NE(victim, nullptr) << owner;
+  // Killed while it holds a piece (stopped first, so that it cannot commit its last one between
+  // the look-up and the kill).
+  ASSERT_GE(stopInsideAPiece(conn, *victim, id, owner).idx, 0) << "never stopped inside a piece";
   victim->kill9();
   ServerProcess* survivor = victim == rs[0].get() ? rs[1].get() : rs[0].get();
   const nlohmann::json done = waitForState(*survivor->client(), id, "succeeded", seconds(120));
@@ -156,6 +181,7 @@ TEST_F(Cluster, APieceClaimedTooOftenFailsItsJobSayingWhy) {
   ASSERT_TRUE(eventually([&] { return !(owner = runningOwner(conn, id)).empty(); }, seconds(30)));
   ServerProcess* victim = byPid(rs, replicaPid(owner));
   ASSERT_NE(victim, nullptr);
+  ASSERT_GE(stopInsideAPiece(conn, *victim, id, owner).idx, 0) << "never stopped inside a piece";
   victim->kill9();
   ServerProcess* survivor = victim == rs[0].get() ? rs[1].get() : rs[0].get();
   const nlohmann::json done = waitFor(*survivor->client(), id, isFinished, seconds(60));
@@ -238,23 +264,8 @@ TEST_F(Cluster, APausedReplicasLateWorkIsRefused) {
   ServerProcess* paused = byPid(rs, replicaPid(owner));
   ASSERT_NE(paused, nullptr);
   ServerProcess* other = paused == rs[0].get() ? rs[1].get() : rs[0].get();
-  // Paused while it renders a piece: a statement it had sent (a commit) still completes, so the
-  // piece is looked up once those have; paused between two pieces, it is woken and paused again.
-  int64_t idx = -1, epoch = -1;
-  for (int attempt = 0; attempt < 10 && idx < 0; ++attempt) {
-    paused->signal(SIGSTOP);
-    std::this_thread::sleep_for(milliseconds(300));
-    const cluster::PgResult claim = conn.exec(
-        "SELECT idx, epoch FROM specula_pieces WHERE job_id = $1 AND owner = $2 AND state = 'running' LIMIT 1",
-        {id, owner});
-    if (claim.rows() == 1) {
-      idx = claim.int64(0, 0);
-      epoch = claim.int64(0, 1);
-    } else {
-      paused->signal(SIGCONT);
-      std::this_thread::sleep_for(milliseconds(200));
-    }
-  }
+  const HeldPiece held = stopInsideAPiece(conn, *paused, id, owner);
+  const int64_t idx = held.idx, epoch = held.epoch;
   ASSERT_GE(idx, 0) << "never paused inside a piece";
   // Taken over once the lease has run out.
   EXPECT_TRUE(eventually(
