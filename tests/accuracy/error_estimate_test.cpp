@@ -76,27 +76,38 @@ TEST(ErrorEstimateTest, NoEstimateWhereItWouldNotBeHonest) {
   EXPECT_EQ(test::render(d).stats.estimatedRelError, -1.0);
 }
 
+// An adaptive render of the soft-shadow scene (spp 2048 as the cap) with this sampler, estimator
+// and target: it stops most pixels early, reports its error within 1.5x of the truth, and the
+// image's relative RMSE is at most about the target (each pixel's error is held to the target
+// relative to the image's mean luminance; below it where pixels stopped below it).
+void expectAdaptiveReachesItsTargetHonestly(SamplerType sampler, DirectEstimator estimator, float target) {
+  const int64_t pixels = 48 * 36;
+  SceneDesc d = softShadowScene();
+  d.render.spp = 2048;
+  d.render.sampler = sampler;
+  d.render.directEstimator = estimator;
+  d.render.targetError = target;
+  const test::RenderResult r = test::render(d);
+  const double truth = trueRelativeRmse(r.image, reference());
+  const double est = r.stats.estimatedRelError;
+  const std::string what = "sampler " + std::to_string(int(sampler)) + " estimator " +
+                           std::to_string(int(estimator)) + " target " + std::to_string(target) + ": estimate " +
+                           std::to_string(est) + " true " + std::to_string(truth) + " samples/pixel " +
+                           std::to_string(double(r.stats.samples) / double(pixels));
+  SCOPED_TRACE(what);
+  EXPECT_LT(r.stats.samples, pixels * 2048 / 2) << "adaptive should stop most pixels early";
+  EXPECT_GT(est, truth / 1.5);
+  EXPECT_LT(est, truth * 1.5);
+  EXPECT_LT(truth, 1.3 * target);
+  ::testing::Test::RecordProperty(
+      "sampler_" + std::to_string(int(sampler)) + "_estimator_" + std::to_string(int(estimator)) + "_target_" +
+          std::to_string(target),
+      what);
+}
+
 TEST(ErrorEstimateTest, AdaptiveRendersReachTheirTargetWithFewerSamplesAndReportHonestly) {
-  for (SamplerType type : {SamplerType::Random, SamplerType::Stratified, SamplerType::Sobol}) {
-    for (float target : {0.1f, 0.05f, 0.02f}) {
-      SceneDesc d = softShadowScene();
-      d.render.spp = 2048;
-      d.render.sampler = type;
-      d.render.targetError = target;
-      const test::RenderResult r = test::render(d);
-      const double truth = trueRelativeRmse(r.image, reference());
-      const double est = r.stats.estimatedRelError;
-      SCOPED_TRACE("sampler " + std::to_string(int(type)) + " target " + std::to_string(target) + ": estimate " +
-                   std::to_string(est) + " true " + std::to_string(truth) + " samples/pixel " +
-                   std::to_string(double(r.stats.samples) / (48 * 36)));
-      EXPECT_LT(r.stats.samples, int64_t(48) * 36 * 2048 / 2) << "adaptive should stop most pixels early";
-      EXPECT_GT(est, truth / 1.5);
-      EXPECT_LT(est, truth * 1.5);
-      // The target is each pixel's error relative to the image's mean luminance, so the image's
-      // relative RMSE is at most about the target (below it where pixels stopped below it).
-      EXPECT_LT(truth, 1.3 * target);
-    }
-  }
+  for (SamplerType type : {SamplerType::Random, SamplerType::Stratified, SamplerType::Sobol})
+    for (float target : {0.1f, 0.05f, 0.02f}) expectAdaptiveReachesItsTargetHonestly(type, DirectEstimator::Sampled, target);
 }
 
 // With the diffuse light in closed form (control variate, ratio estimator) a pixel is judged from
@@ -112,27 +123,8 @@ TEST(ErrorEstimateTest, ClosedFormAdaptiveRendersAreJudgedFromTwoSamplesAndRepor
     d.render.targetError = 10.0f;  // every pixel converged at the first judgement
     EXPECT_EQ(test::render(d).stats.samples, pixels * (e == DirectEstimator::Sampled ? 8 : 2)) << int(e);
   }
-  for (DirectEstimator e : {DirectEstimator::ControlVariate, DirectEstimator::Ratio}) {
-    for (float target : {0.1f, 0.05f, 0.02f}) {
-      SceneDesc d = softShadowScene();
-      d.render.spp = 2048;
-      d.render.sampler = SamplerType::Sobol;
-      d.render.directEstimator = e;
-      d.render.targetError = target;
-      const test::RenderResult r = test::render(d);
-      const double truth = trueRelativeRmse(r.image, reference());
-      const double est = r.stats.estimatedRelError;
-      SCOPED_TRACE("estimator " + std::to_string(int(e)) + " target " + std::to_string(target) + ": estimate " +
-                   std::to_string(est) + " true " + std::to_string(truth) + " samples/pixel " +
-                   std::to_string(double(r.stats.samples) / double(pixels)));
-      EXPECT_LT(r.stats.samples, pixels * 2048 / 2);
-      EXPECT_GT(est, truth / 1.5);
-      EXPECT_LT(est, truth * 1.5);
-      EXPECT_LT(truth, 1.3 * target);
-      RecordProperty("estimator_" + std::to_string(int(e)) + "_target_" + std::to_string(target),
-                     "estimate " + std::to_string(est) + " true " + std::to_string(truth));
-    }
-  }
+  for (DirectEstimator e : {DirectEstimator::ControlVariate, DirectEstimator::Ratio})
+    for (float target : {0.1f, 0.05f, 0.02f}) expectAdaptiveReachesItsTargetHonestly(SamplerType::Sobol, e, target);
 }
 
 // Two small spheres on a floor under a square light, most of the image fully lit: the noise is in
