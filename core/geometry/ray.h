@@ -54,12 +54,12 @@ inline Vec3 offsetRayOrigin(Vec3 p, Vec3 pError, Vec3 ng, Vec3 w) {
   const float d = dot(abs(ng), pError);
   Vec3 offset = ng * d;
   if (dot(w, ng) < 0) offset = -offset;
-  Vec3 po = p + offset;
-  for (int i = 0; i < 3; ++i) {  // round away from p so the offset survives rounding
-    if (offset[i] > 0) po[i] = nextFloatUp(po[i]);
-    else if (offset[i] < 0) po[i] = nextFloatDown(po[i]);
-  }
-  return po;
+  const Vec3 po = p + offset;
+  // Round away from p so that the offset survives rounding. Member by member: po[i] = ... in a loop
+  // kept po on the stack and read it back with an 8-byte load over two 4-byte stores, which waits
+  // for them (on every shadow and secondary ray).
+  auto away = [](float v, float off) { return off > 0 ? nextFloatUp(v) : (off < 0 ? nextFloatDown(v) : v); };
+  return Vec3(away(po.x, offset.x), away(po.y, offset.y), away(po.z, offset.z));
 }
 
 }  // namespace specula

@@ -55,7 +55,11 @@ Bounds3 Rectangle::bounds() const {
 bool Rectangle::intersect(const Ray& ray, float tmin, float tmax, float& tHit) const {
   const double denom = dotD(nd_, ray.d);
   if (denom == 0.0 || !std::isfinite(denom)) return false;
-  const double t = (kd_ - dotD(nd_, ray.o)) / denom;
+  const double num = kd_ - dotD(nd_, ray.o);
+  // The plane behind the origin (t <= 0) is known from the signs, before the division: most shadow
+  // rays test the plane they leave from, or one below them.
+  if (tmin >= 0.0f && (num == 0.0 || (num < 0.0) != (denom < 0.0))) return false;
+  const double t = num / denom;
   if (!std::isfinite(t)) return false;
   const float tf = float(t);
   if (!(tf > tmin && tf < tmax)) return false;
@@ -74,7 +78,9 @@ SurfaceHit Rectangle::surface(const Ray& ray, float tHit, bool) const {  // uv i
   const double s = std::clamp(dotD(dud_, q), 0.0, 1.0);
   const double t = std::clamp(dotD(dvd_, q), 0.0, 1.0);
   // Reproject onto the parallelogram (rounded once from double).
-  for (int i = 0; i < 3; ++i) h.p[i] = float(corner_[i] + s * eu_[i] + t * ev_[i]);
+  // Built whole, not h.p[i] = ... (h.p read back at once as a vector waits for scalar stores).
+  auto at = [&](int i) { return float(corner_[i] + s * eu_[i] + t * ev_[i]); };
+  h.p = Vec3(at(0), at(1), at(2));
   // p comes from double arithmetic (on the plane to ~1e-16 of the summands) and is rounded once to
   // float, so the bound is half an ulp per coordinate (gamma1 |p|; it was gamma3, a margin that
   // tripled the ray offsets) plus a relative 1e-12 of the summands. A float evaluation would need gamma7 (|corner| + |s eu| + |t ev|), which is ~10x

@@ -71,7 +71,8 @@ SurfaceHit Sphere::surface(const Ray& ray, float tHit, bool parametric) const {
   } else {
     ld[0] = 0.0, ld[1] = radius_, ld[2] = 0.0;
   }
-  for (int i = 0; i < 3; ++i) h.p[i] = float(double(center_[i]) + ld[i]);
+  // Built whole, not h.p[i] = ... (h.p read back at once as a vector waits for scalar stores).
+  h.p = Vec3(float(double(center_.x) + ld[0]), float(double(center_.y) + ld[1]), float(double(center_.z) + ld[2]));
   const Vec3 local{float(ld[0]), float(ld[1]), float(ld[2])};
   // p is on the sphere to double rounding and rounded once to float: half an ulp per coordinate
   // (gamma1 |p|), plus a relative 1e-12 of the summands for the double-precision residue.

@@ -36,10 +36,10 @@ std::vector<uint32_t> passSizes(uint32_t spp) {
 // closed form adds); they are kept, so that the pixel's mean stays unbiased. NaN is not equal to
 // itself and becomes 0 (no known source left: a last line of defence).
 constexpr float kMaxSampleRadiance = 1e30f;
-Color finiteSample(Color c) {
-  for (int i = 0; i < 3; ++i) c[i] = c[i] == c[i] ? std::clamp(c[i], -kMaxSampleRadiance, kMaxSampleRadiance) : 0.0f;
-  return c;
-}
+inline float finiteChannel(float v) { return v == v ? std::clamp(v, -kMaxSampleRadiance, kMaxSampleRadiance) : 0.0f; }
+// Channel by channel through named members: writing c[i] in a loop kept the colour on the stack and
+// read it back with an 8-byte load spanning two 4-byte stores, which waits for them (3% of a render).
+Color finiteSample(Color c) { return Color(finiteChannel(c.x), finiteChannel(c.y), finiteChannel(c.z)); }
 
 // Denormals flushed to zero on render threads, as Embree recommends. The calling thread renders
 // too: it gets its own floating-point mode back when the render ends.

@@ -150,10 +150,10 @@ struct AreaLight {
     bool lit() const { return rect_.lit(); }
     uint32_t count() const { return count_; }
     bool sample(Vec2 u, LightSample& s) const {
-      Vec3 y;
+      Vec3 y, wi;
       float w;
-      if (!rect_.sample(u, y, w)) return false;
-      s.set(safeNormalize(y - p_, Vec3(0.0f)), light_.radiance, w, y, false);
+      if (!rect_.sample(u, y, wi, w)) return false;
+      s.set(wi, light_.radiance, w, y, false);
       return true;
     }
     // Lambert's formula over the parallelogram (clipped to n's hemisphere), in double.

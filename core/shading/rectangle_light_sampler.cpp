@@ -26,14 +26,11 @@ D3 unitD(const D3& a) {
 
 }  // namespace
 
-RectangleLightSampler::RectangleLightSampler(const Rectangle& light, bool twoSided, Vec3 x, LightSampling strategy)
-    : light_(light), x_(x), twoSided_(twoSided) {
-  const D3 eu = d3(light.edgeU()), ev = d3(light.edgeV()), n = d3(light.normal());
+void RectangleLightSampler::setUpSolidAngle(double side) {
+  const Rectangle& light = light_;
+  const Vec3 x = x_;
+  const D3 eu = d3(light.edgeU()), ev = d3(light.edgeV());
   const D3 d = {double(light.corner().x) - x.x, double(light.corner().y) - x.y, double(light.corner().z) - x.z};
-  const double side = -dotD(d, n);  // > 0: x is on the emitting side
-  lit_ = twoSided ? side != 0.0 : side > 0.0;
-  if (!lit_ || strategy == LightSampling::Area) return;
-
   const double lu = std::sqrt(dotD(eu, eu)), lv = std::sqrt(dotD(ev, ev));
   if (std::fabs(dotD(eu, ev)) > 1e-4 * lu * lv) return;  // a parallelogram: area sampling
   const double extent = std::max(lu, lv);
@@ -77,25 +74,14 @@ RectangleLightSampler::RectangleLightSampler(const Rectangle& light, bool twoSid
         float(x0_), float(x1_), float(y0_), float(y1_), float(z0_), float(z0sq_)};
 }
 
-bool RectangleLightSampler::sample(Vec2 u, Vec3& y, float& weight) const {
-  if (!lit_) return false;
-  if (!solidAngleMode_) return sampleArea(u, y, weight);
-  return solidAngle_ >= kFloatSolidAngle ? sampleSolidAngleFloat(u, y, weight) : sampleSolidAngle(u, y, weight);
+bool RectangleLightSampler::sampleSolidAngle(Vec2 u, Vec3& y, Vec3& wi, float& weight) const {
+  const bool drawn =
+      solidAngle_ >= kFloatSolidAngle ? sampleSolidAngleFloat(u, y, weight) : sampleSolidAngleDouble(u, y, weight);
+  wi = safeNormalize(y - x_, Vec3(0.0f));
+  return drawn;
 }
 
-bool RectangleLightSampler::sampleArea(Vec2 u, Vec3& y, float& weight) const {
-  y = light_.pointAt(u.x, u.y);
-  const Vec3 toLight = y - x_;
-  const float d2 = lengthSquared(toLight);
-  if (!(d2 > 0.0f)) return false;
-  float cosL = -dot(toLight, light_.normal()) / std::sqrt(d2);
-  if (twoSided_) cosL = std::fabs(cosL);
-  if (!(cosL > 0.0f)) return false;
-  weight = cosL * light_.area() / d2;
-  return std::isfinite(weight);
-}
-
-bool RectangleLightSampler::sampleSolidAngle(Vec2 u, Vec3& y, float& weight) const {
+bool RectangleLightSampler::sampleSolidAngleDouble(Vec2 u, Vec3& y, float& weight) const {
   // Invert the solid angle along x: find the plane through x that cuts off a fraction u.x of it.
   // The paper's cu = sign(fu) / sqrt(fu^2 + b0^2) with fu = (cos(au) b0 - b1) / sin(au), then
   // xu = -cu z0 / sqrt(1 - cu^2), folds into xu = -z0 sin(au) sign(A) / sqrt(A^2 - (1 - b0^2) sin^2)

@@ -47,9 +47,9 @@ void sampleLight(benchmark::State& state, LightSampling strategy) {
     const RectangleLightSampler s(light(), false, p[i++ & 1023], strategy);
     float sum = 0.0f;
     for (int j = 0; j < samples; ++j) {
-      Vec3 y;
+      Vec3 y, wi;
       float w = 0.0f;
-      if (s.sample(u[k++ & 4095], y, w)) sum += w + y.x;
+      if (s.sample(u[k++ & 4095], y, wi, w)) sum += w + y.x;
     }
     benchmark::DoNotOptimize(sum);
   }

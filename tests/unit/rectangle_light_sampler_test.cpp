@@ -55,9 +55,9 @@ TEST(RectangleLightSamplerTest, SamplesAreUniformInSolidAngle) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> U(0.0f, 0.99999994f);
   for (int i = 0; i < N; ++i) {
-    Vec3 y;
+    Vec3 y, wi;
     float w;
-    ASSERT_TRUE(s.sample({U(rng), U(rng)}, y, w));
+    ASSERT_TRUE(s.sample({U(rng), U(rng)}, y, wi, w));
     EXPECT_FLOAT_EQ(w, float(omega));
     const float a = (y.x - kLight.corner().x) / 2.0f, b = (y.z - kLight.corner().z) / 1.0f;
     ASSERT_NEAR(y.y, 3.0f, 1e-5f);
@@ -86,10 +86,11 @@ double estimateIrradiance(LightSampling strategy, Vec3 x, int n, uint32_t seed) 
   std::uniform_real_distribution<float> U(0.0f, 0.99999994f);
   double sum = 0;
   for (int i = 0; i < n; ++i) {
-    Vec3 y;
+    Vec3 y, wi;
     float w;
-    if (!s.sample({U(rng), U(rng)}, y, w)) continue;
-    const Vec3 wi = normalize(y - x);
+    if (!s.sample({U(rng), U(rng)}, y, wi, w)) continue;
+    // The sampler's own direction to y, checked against y (the integrator uses it as it is).
+    EXPECT_LT(length(wi - normalize(y - x)), 1e-6f);
     sum += std::max(0.0f, wi.y) * w;  // receiver normal +y, L = 1
   }
   return sum / n;
@@ -140,9 +141,9 @@ TEST(RectangleLightSamplerTest, SamplesInvertTheSolidAngleCdf) {
     const long double omega = cornerF(x1, y1, z) - cornerF(x0, y1, z) - cornerF(x1, y0, z) + cornerF(x0, y0, z);
     for (int k = 0; k < 8; ++k) {
       const Vec2 u(U(rng), U(rng));
-      Vec3 y;
+      Vec3 y, wi;
       float w;
-      ASSERT_TRUE(s.sample(u, y, w));
+      ASSERT_TRUE(s.sample(u, y, wi, w));
       const long double xs = std::clamp<long double>((long double)y.x - x.x, x0, x1);
       const long double ys = std::clamp<long double>((long double)y.z - x.z, y0, y1);
       const long double left = cornerF(xs, y1, z) - cornerF(x0, y1, z) - cornerF(xs, y0, z) + cornerF(x0, y0, z);
