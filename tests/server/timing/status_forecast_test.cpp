@@ -92,8 +92,9 @@ TEST(StatusForecast, EtaOfASteadyRenderIsWithinThirtyPercentOfTheTimeLeft) {
 TEST(StatusForecast, AdaptiveJobsFractionMeasuresTheWayToTheTarget) {
   ServerProcess server{kOneWorker};
   auto c = server.client();
-  // A soft shadow: most pixels converge early, the penumbra goes on. spp is the cap only.
-  json scene = json::parse(heavyScene(160, 120, 4096));
+  // A soft shadow: most pixels converge early, the penumbra goes on. spp is the cap only. 320x240:
+  // at 160x120 the render took 0.49 s on the CI machine once samples got cheaper, too short to judge.
+  json scene = json::parse(heavyScene(320, 240, 4096));
   scene["render"]["target_error"] = 0.02;
   scene["render"]["light_samples"] = 1;
   scene["render"]["light_sampling"] = "area";
@@ -104,7 +105,7 @@ TEST(StatusForecast, AdaptiveJobsFractionMeasuresTheWayToTheTarget) {
   const json& last = polls.back().status;
   ASSERT_EQ(last["state"], "succeeded") << last.dump();
   EXPECT_EQ(last["progress"]["fraction"], 1.0);
-  const int64_t planned = int64_t(160) * 120 * 4096;
+  const int64_t planned = int64_t(320) * 240 * 4096;
   EXPECT_LT(last["result"]["samples"].get<int64_t>(), planned / 4) << "the target, not spp, ends this render";
   double previous = 0;
   for (const Poll& p : polls) {
