@@ -18,10 +18,11 @@ RTCScene asScene(RTCSceneTy* s) { return s; }
 // direction of 1e-30 normalised in float, a camera at 1e30). Such a ray cannot be traced: it is
 // reported as a miss (and as unoccluded) instead of being handed to Embree.
 constexpr float kEmbreeLarge = 1.844e18f;
+inline bool withinEmbree(float v) { return std::fabs(v) <= kEmbreeLarge; }  // false for NaN
 bool traceable(const Ray& r, float tmin, float tmax) {
-  for (int i = 0; i < 3; ++i)
-    if (!(std::fabs(r.o[i]) <= kEmbreeLarge) || !(std::fabs(r.d[i]) <= kEmbreeLarge)) return false;
-  return tmin == tmin && tmax == tmax && tmin >= 0.0f;
+  // Bitwise &, not &&: six compares without a branch each (every ray passes here).
+  return withinEmbree(r.o.x) & withinEmbree(r.o.y) & withinEmbree(r.o.z) & withinEmbree(r.d.x) &
+         withinEmbree(r.d.y) & withinEmbree(r.d.z) & (tmin == tmin) & (tmax == tmax) & (tmin >= 0.0f);
 }
 
 void setRay(RTCRay& r, const Ray& ray, float tmin, float tmax) {
@@ -137,12 +138,14 @@ void EmbreeScene::attachShapes(const ShapeGroup<Shape>& group, HitTarget::Kind k
   record(id, {kind, group.ids.data(), -1, analyticSurface<Shape>, &group});
 }
 
-bool EmbreeScene::intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit) const {
+bool EmbreeScene::intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit,
+                            const HitRecord* leaving) const {
   if (!traceable(ray, tmin, tmax)) return false;
   detail::TraceContext ctx;
   rtcInitIntersectContext(&ctx.base);
   if (kind == RayKind::Camera) ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   ctx.kind = kind;
+  if (leaving) ctx.leave(leaving->geomID, leaving->primID);
   RTCRayHit rh;
   setRay(rh.ray, ray, tmin, tmax);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -191,11 +194,12 @@ void EmbreeScene::intersectCameraPacket(const Ray* rays, int count, HitRecord* r
   }
 }
 
-bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax) const {
+bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax, const HitRecord* leaving) const {
   if (!traceable(ray, tmin, tmax)) return false;
   detail::TraceContext ctx;
   rtcInitIntersectContext(&ctx.base);
   ctx.kind = RayKind::Shadow;
+  if (leaving) ctx.leave(leaving->geomID, leaving->primID);
   RTCRay r;
   setRay(r, ray, tmin, tmax);
   rtcOccluded1(asScene(scene_), &ctx.base, &r);

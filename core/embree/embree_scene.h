@@ -40,14 +40,17 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  // Closest hit with t in [tmin, tmax]. Shadow rays never see area lights.
-  bool intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit) const;
+  // Closest hit with t in [tmin, tmax]. Shadow rays never see area lights. `leaving`: the hit the
+  // ray starts from, if any; when that primitive is flat (Shape::kFlat) it is skipped, not solved
+  // for (the ray's offset origin puts it behind the ray anyway).
+  bool intersect(const Ray& ray, float tmin, float tmax, RayKind kind, HitRecord& hit,
+                 const HitRecord* leaving = nullptr) const;
   // Closest hits of up to kPacketSize camera rays, t in [0, inf), traced as one coherent packet
   // (rtcIntersect8). hits[i] is false for a miss or an untraceable ray, as intersect() would say.
   static constexpr int kPacketSize = 8;
   void intersectCameraPacket(const Ray* rays, int count, HitRecord* records, bool* hits) const;
   // Any hit in [tmin, tmax] (area lights ignored): opaque visibility.
-  bool occluded(const Ray& ray, float tmin, float tmax) const;
+  bool occluded(const Ray& ray, float tmin, float tmax, const HitRecord* leaving = nullptr) const;
 
   // tangents = false lets triangle hits skip dpdu/dpdv, uvs = false their uv too (then hasUV is
   // false); analytic shapes always compute both.

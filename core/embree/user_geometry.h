@@ -4,6 +4,7 @@
 // intersect context so area-light surfaces can stay invisible to shadow rays.
 #include <algorithm>
 #include <limits>
+#include <type_traits>
 
 #include <embree3/rtcore.h>
 
@@ -16,10 +17,26 @@ namespace specula::detail {
 struct TraceContext {
   RTCIntersectContext base;  // first member: Embree hands us back a pointer to it
   RayKind kind;
+  // The primitive the ray leaves (EmbreeScene::intersect's and occluded's `leaving`), if any.
+  unsigned leavingGeomID = RTC_INVALID_GEOMETRY_ID, leavingPrimID = 0;
+  void leave(unsigned geomID, unsigned primID) {
+    leavingGeomID = geomID;
+    leavingPrimID = primID;
+  }
 };
 
-inline RayKind rayKindOf(const RTCIntersectContext* ctx) {
-  return reinterpret_cast<const TraceContext*>(ctx)->kind;
+inline const TraceContext& traceContextOf(const RTCIntersectContext* ctx) {
+  return *reinterpret_cast<const TraceContext*>(ctx);
+}
+inline RayKind rayKindOf(const RTCIntersectContext* ctx) { return traceContextOf(ctx).kind; }
+
+// A ray cannot hit again the flat primitive it leaves: an integer compare instead of a plane solve
+// whose t the offset origin puts behind the ray (most shadow rays leave a floor or a wall).
+template <class Shape>
+inline bool leavesPrimitive(const RTCIntersectContext* ctx, unsigned geomID, unsigned primID) {
+  if constexpr (!Shape::kFlat) return false;
+  const TraceContext& c = traceContextOf(ctx);
+  return c.leavingPrimID == primID && c.leavingGeomID == geomID;
 }
 
 // Embree's BVH works only within |x| <= FLT_LARGE (1.844e18): a primitive whose bounds reach past
@@ -52,38 +69,57 @@ inline bool hitOne(const ShapeGroup<Shape>* group, unsigned primID, RTCRayN* ray
   return group->shapes[primID].intersect(r, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t);
 }
 
+// The callbacks' lane loops with the packet width N a constant where it is one of the widths we
+// trace (1 for single rays, EmbreeScene::kPacketSize for camera packets): the SoA field addresses
+// are then fixed offsets instead of multiplications by a runtime N.
+template <class Lanes>
+inline void forPacketWidth(unsigned N, Lanes&& lanes) {
+  constexpr unsigned kPacket = unsigned(EmbreeScene::kPacketSize);
+  if (N == 1) lanes(std::integral_constant<unsigned, 1>{});
+  else if (N == kPacket) lanes(std::integral_constant<unsigned, kPacket>{});
+  else lanes(N);
+}
+
 template <class Shape, bool SkipForShadows>
 void shapeIntersect(const RTCIntersectFunctionNArguments* args) {
   if (SkipForShadows && rayKindOf(args->context) == RayKind::Shadow) return;
+  if (leavesPrimitive<Shape>(args->context, args->geomID, args->primID)) return;
   const auto* group = static_cast<const ShapeGroup<Shape>*>(args->geometryUserPtr);
-  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] != -1) continue;
-    float t;
-    if (!hitOne(group, args->primID, ray, args->N, i, t)) continue;
-    RTCRayN_tfar(ray, args->N, i) = t;
-    RTCHitN_Ng_x(hit, args->N, i) = 0;
-    RTCHitN_Ng_y(hit, args->N, i) = 0;
-    RTCHitN_Ng_z(hit, args->N, i) = 1;
-    RTCHitN_u(hit, args->N, i) = 0;
-    RTCHitN_v(hit, args->N, i) = 0;
-    RTCHitN_primID(hit, args->N, i) = args->primID;
-    RTCHitN_geomID(hit, args->N, i) = args->geomID;
-    RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
-  }
+  forPacketWidth(args->N, [&](auto width) {
+    const unsigned N = width;
+    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
+    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+    for (unsigned i = 0; i < N; ++i) {
+      if (args->valid[i] != -1) continue;
+      float t;
+      if (!hitOne(group, args->primID, ray, N, i, t)) continue;
+      RTCRayN_tfar(ray, N, i) = t;
+      RTCHitN_Ng_x(hit, N, i) = 0;
+      RTCHitN_Ng_y(hit, N, i) = 0;
+      RTCHitN_Ng_z(hit, N, i) = 1;
+      RTCHitN_u(hit, N, i) = 0;
+      RTCHitN_v(hit, N, i) = 0;
+      RTCHitN_primID(hit, N, i) = args->primID;
+      RTCHitN_geomID(hit, N, i) = args->geomID;
+      RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
+    }
+  });
 }
 
 template <class Shape, bool SkipForShadows>
 void shapeOccluded(const RTCOccludedFunctionNArguments* args) {
   if (SkipForShadows) return;  // lights never block shadow rays; occlusion queries are shadow rays
+  if (leavesPrimitive<Shape>(args->context, args->geomID, args->primID)) return;
   const auto* group = static_cast<const ShapeGroup<Shape>*>(args->geometryUserPtr);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] != -1) continue;
-    float t;
-    if (hitOne(group, args->primID, args->ray, args->N, i, t))
-      RTCRayN_tfar(args->ray, args->N, i) = -std::numeric_limits<float>::infinity();
-  }
+  forPacketWidth(args->N, [&](auto width) {
+    const unsigned N = width;
+    for (unsigned i = 0; i < N; ++i) {
+      if (args->valid[i] != -1) continue;
+      float t;
+      if (hitOne(group, args->primID, args->ray, N, i, t))
+        RTCRayN_tfar(args->ray, N, i) = -std::numeric_limits<float>::infinity();
+    }
+  });
 }
 
 }  // namespace specula::detail

@@ -14,6 +14,7 @@ struct EllipsoidDesc { Vec3 center; Vec3 axes[3]; };
 class Ellipsoid {
  public:
   using Desc = EllipsoidDesc;
+  static constexpr bool kFlat = false;  // see shape_list.h
   explicit Ellipsoid(const EllipsoidDesc& d) : Ellipsoid(d.center, d.axes[0], d.axes[1], d.axes[2]) {}
   Ellipsoid(Vec3 center, Vec3 axis0, Vec3 axis1, Vec3 axis2);
   Bounds3 bounds() const;

@@ -13,6 +13,7 @@ struct PlaneDesc { Vec3 point, normal{0, 1, 0}, uAxis{0, 0, 0}; Vec2 uvScale{1, 
 class Plane {
  public:
   using Desc = PlaneDesc;
+  static constexpr bool kFlat = true;  // see shape_list.h
   explicit Plane(const PlaneDesc& d) : Plane(d.point, d.normal, d.uAxis, d.uvScale) {}
   // uAxis may be zero: a default axis perpendicular to the normal is chosen.
   Plane(Vec3 point, Vec3 normal, Vec3 uAxis, Vec2 uvScale);

@@ -12,6 +12,7 @@ struct RectangleDesc { Vec3 corner, edgeU, edgeV; };
 class Rectangle {
  public:
   using Desc = RectangleDesc;
+  static constexpr bool kFlat = true;  // see shape_list.h
   explicit Rectangle(const RectangleDesc& d) : Rectangle(d.corner, d.edgeU, d.edgeV) {}
   Rectangle(Vec3 corner, Vec3 edgeU, Vec3 edgeV);
   Bounds3 bounds() const;

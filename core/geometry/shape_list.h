@@ -5,6 +5,9 @@
 // that type (core/embree/geometry_set.h makes one group per entry of AnalyticShapes, and
 // core/embree/embree_scene.cpp one dispatch record per group). Each type provides:
 //   using Desc = ...;                   the scene format's description of it (what api/ fills)
+//   static constexpr bool kFlat;        true when a ray leaving one of its primitives can never hit
+//                                       that primitive again (a plane is crossed once): shadow and
+//                                       secondary rays then skip it (EmbreeScene's `leaving`)
 //   explicit Shape(const Desc&);
 //   Bounds3 bounds() const;
 //   bool intersect(const Ray&, float tmin, float tmax, float& tHit) const;

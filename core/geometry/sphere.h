@@ -12,6 +12,7 @@ struct SphereDesc { Vec3 center; float radius = 1; };
 class Sphere {
  public:
   using Desc = SphereDesc;
+  static constexpr bool kFlat = false;  // see shape_list.h
   explicit Sphere(const SphereDesc& d) : Sphere(d.center, d.radius) {}
   Sphere(Vec3 center, float radius) : center_(center), radius_(radius) {}
   Bounds3 bounds() const;

@@ -20,8 +20,9 @@ constexpr int kMaxShadowCrossings = 64;
 struct Integrator::Shading {
   // ngF, nsF and rho are filled in by shade() once known. The hit is referred to, not held: a
   // struct holding the SurfaceHit made GCC 12 clear all of it with rep stos on every hit.
-  Shading(const SurfaceHit& surface, Vec3 towardViewer, const Material& m)
-      : hit(surface), wo(towardViewer), material(&m) {}
+  Shading(const HitRecord& record, const SurfaceHit& surface, Vec3 towardViewer, const Material& m)
+      : rec(record), hit(surface), wo(towardViewer), material(&m) {}
+  const HitRecord& rec;  // Embree's hit: the primitive shadow and secondary rays leave
   const SurfaceHit& hit;
   Vec3 ngF;  // geometric normal on the viewer's side
   Vec3 nsF;  // shading normal on the viewer's side (normal-mapped, corrected)
@@ -33,7 +34,7 @@ struct Integrator::Shading {
 };
 
 Color Integrator::radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
-  return trace(ray, RayKind::Camera, 0, 1.0f, 1, sampler, stats, ratio);
+  return trace(ray, RayKind::Camera, 0, 1.0f, 1, sampler, stats, ratio, nullptr);
 }
 
 Color Integrator::radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler, TraceStats& stats,
@@ -43,10 +44,11 @@ Color Integrator::radiance(const Ray& ray, const HitRecord* hit, const PixelSamp
 }
 
 Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
-                        const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
+                        const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio,
+                        const HitRecord* leaving) const {
   HitRecord rec;
   ++stats.rays;
-  const bool hit = scene_.embree().intersect(ray, 0.0f, kInf, kind, rec);
+  const bool hit = scene_.embree().intersect(ray, 0.0f, kInf, kind, rec, leaving);
   return shade(ray, hit ? &rec : nullptr, depth, weight, pathId, sampler, stats, ratio);
 }
 
@@ -65,7 +67,7 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
   // Built in place and referred to by Shading (see there).
   const SurfaceHit surface = embree.surface(rec, ray, m.normalMap >= 0, uvs);
   const Vec3 ng = surface.ng;
-  Shading sh(surface, -ray.d, m);
+  Shading sh(rec, surface, -ray.d, m);
   const bool outside = dot(sh.wo, ng) >= 0.0f;
   sh.ngF = outside ? ng : -ng;
   Vec3 ns = surface.ns;
@@ -104,11 +106,13 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
   if (reflectW > 0.0f && weight * reflectW >= minWeight) {
     const Vec3 wr = reflect(sh.wo, sh.nsF);
     const Ray r{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wr), wr};
-    result += trace(r, RayKind::Secondary, depth + 1, weight * reflectW, pathId * 2, sampler, stats, ratio) * reflectW;
+    result +=
+        trace(r, RayKind::Secondary, depth + 1, weight * reflectW, pathId * 2, sampler, stats, ratio, &rec) * reflectW;
   }
   if (transmitW > 0.0f && weight * transmitW >= minWeight) {
     const Ray r{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wt), wt};
-    result += trace(r, RayKind::Secondary, depth + 1, weight * transmitW, pathId * 2 + 1, sampler, stats, ratio) *
+    result += trace(r, RayKind::Secondary, depth + 1, weight * transmitW, pathId * 2 + 1, sampler, stats, ratio,
+                    &rec) *
               transmitW;
   }
   return result;
@@ -171,7 +175,9 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
           }
         }
       }
-      sum += Light::kDelta ? acc : acc / float(count);
+      // x / 1 is x exactly: most scenes take one sample per light and skip the division's latency.
+      if (!Light::kDelta && count > 1) acc = acc / float(count);
+      sum += acc;
     }
   });
   return sum;
@@ -193,32 +199,33 @@ void Integrator::setShadowOrigin(Shading& sh, bool outside) {
 
 float Integrator::visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const {
   const Ray ray{offsetRayOrigin(sh.shadowP, sh.shadowPError, sh.hit.ng, wi), wi};
-  return visibility(ray, kInf, stats);
+  return visibility(ray, kInf, sh.rec, stats);
 }
 
 float Integrator::visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const {
   const Vec3 origin = offsetRayOrigin(sh.shadowP, sh.shadowPError, sh.hit.ng, target - sh.shadowP);
-  return visibility(Ray{origin, target - origin}, kShadowTMax, stats);
+  return visibility(Ray{origin, target - origin}, kShadowTMax, sh.rec, stats);
 }
 
-inline float Integrator::visibility(const Ray& ray, float tmax, TraceStats& stats) const {
+inline float Integrator::visibility(const Ray& ray, float tmax, const HitRecord& leaving, TraceStats& stats) const {
   if (!scene_.features().transmission) {
     ++stats.rays;
-    return scene_.embree().occluded(ray, 0.0f, tmax) ? 0.0f : 1.0f;
+    return scene_.embree().occluded(ray, 0.0f, tmax, &leaving) ? 0.0f : 1.0f;
   }
-  return transmittance(ray.o, ray.d, tmax, stats);
+  return transmittance(ray.o, ray.d, tmax, leaving, stats);
 }
 
-float Integrator::transmittance(Vec3 origin, Vec3 direction, float tmax, TraceStats& stats) const {
+float Integrator::transmittance(Vec3 origin, Vec3 direction, float tmax, const HitRecord& leaving,
+                                TraceStats& stats) const {
   // Shadow rays are not bent: walk the segment surface by surface, multiplying transmit weights.
   const EmbreeScene& embree = scene_.embree();
   Ray ray{origin, direction};
   const Vec3 target = ray.o + ray.d * tmax;
   float t = 1.0f;
+  HitRecord from = leaving, rec;
   for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
-    HitRecord rec;
     ++stats.rays;
-    if (!embree.intersect(ray, 0.0f, tmax, RayKind::Shadow, rec)) return t;
+    if (!embree.intersect(ray, 0.0f, tmax, RayKind::Shadow, rec, &from)) return t;
     const HitTarget what = embree.target(rec);
     const Material& m = scene_.materials()[scene_.objectMaterials()[what.index]];
     if (m.transmit <= 0.0f) return 0.0f;
@@ -227,6 +234,7 @@ float Integrator::transmittance(Vec3 origin, Vec3 direction, float tmax, TraceSt
     ray.o = offsetRayOrigin(hit.p, hit.pError, hit.ng, ray.d);
     if (std::isfinite(tmax)) tmax = dot(target - ray.o, ray.d) / lengthSquared(ray.d);
     if (tmax <= 0.0f) return t;
+    from = rec;
   }
   return t;
 }

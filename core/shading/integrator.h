@@ -28,9 +28,10 @@ class Integrator {
  private:
   struct Shading;  // the hit being shaded, oriented towards the viewer
   // weight: the product of the reflect and transmit weights that lead here (what the pixel takes
-  // of this ray's radiance).
+  // of this ray's radiance). leaving: the hit the ray starts from (EmbreeScene::intersect).
   Color trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
-              const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const;
+              const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio,
+              const HitRecord* leaving) const;
   Color shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
               const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const;
   // Where the shading point's shadow rays start: the hit, or on a smooth mesh the hit lifted
@@ -43,11 +44,11 @@ class Integrator {
   float visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const;
   // Fraction of light that reaches the shading point from `target` (a point on a light).
   float visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const;
-  // Fraction of light that passes along the ray for t in [0, tmax].
-  float visibility(const Ray& ray, float tmax, TraceStats& stats) const;
+  // Fraction of light that passes along the ray for t in [0, tmax], the ray leaving `leaving`.
+  float visibility(const Ray& ray, float tmax, const HitRecord& leaving, TraceStats& stats) const;
   // The same through transparent surfaces. The ray comes in registers: as a struct passed in memory
   // it was read back with wide loads over the caller's narrow stores, which stall (docs/performance.md).
-  float transmittance(Vec3 origin, Vec3 direction, float tmax, TraceStats& stats) const;
+  float transmittance(Vec3 origin, Vec3 direction, float tmax, const HitRecord& leaving, TraceStats& stats) const;
 
   const PreparedScene& scene_;
 };

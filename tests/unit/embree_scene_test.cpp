@@ -1,5 +1,6 @@
 // The Embree adapter: errors raise, the infinite plane survives Embree's finite-bounds rule,
-// visible area lights are seen by camera rays but never block shadow rays.
+// visible area lights are seen by camera rays but never block shadow rays, a ray skips the flat
+// primitive it leaves and nothing else.
 #include <gtest/gtest.h>
 
 #include <embree3/rtcore.h>
@@ -44,6 +45,36 @@ TEST(EmbreeSceneTest, AreaLightsAreSeenButNeverBlockShadowRays) {
   EXPECT_FALSE(scene.occluded(up, 0, 1e30f));
   EXPECT_TRUE(scene.occluded({{0, 0, 0}, {0, -1, 0}}, 0, 1e30f));
   EXPECT_FALSE(scene.occluded({{0, 0, 0}, {0, -1, 0}}, 0, 1.5f));  // tmax respected
+}
+
+TEST(EmbreeSceneTest, RayLeavingAFlatPrimitiveSkipsOnlyThatPrimitive) {
+  GeometrySet g;
+  g.group<Rectangle>().add(Rectangle({-1, 0, -1}, {2, 0, 0}, {0, 0, 2}), 0);  // floor tile A
+  g.group<Rectangle>().add(Rectangle({-1, 0, 1}, {2, 0, 0}, {0, 0, 2}), 1);   // tile B beside it
+  g.group<Rectangle>().add(Rectangle({-1, 2, -1}, {2, 0, 0}, {0, 0, 4}), 2);  // ceiling over both
+  g.group<Sphere>().add(Sphere({0, 0, 6}, 1), 3);
+  const EmbreeScene scene(std::move(g));
+  HitRecord onA, onSphere, hit;
+  ASSERT_TRUE(scene.intersect({{0, 1, 0}, {0, -1, 0}}, 0, 1e30f, RayKind::Camera, onA));
+  ASSERT_TRUE(scene.intersect({{0, 0, 3}, {0, 0, 1}}, 0, 1e30f, RayKind::Camera, onSphere));
+  // From just below A, upwards: A is in the way unless the ray leaves it; the ceiling never is skipped.
+  const Ray up{{0, -1e-3f, 0}, {0, 1, 0}};
+  ASSERT_TRUE(scene.intersect(up, 0, 1e30f, RayKind::Secondary, hit));
+  EXPECT_EQ(hit.primID, onA.primID);
+  ASSERT_TRUE(scene.intersect(up, 0, 1e30f, RayKind::Secondary, hit, &onA));
+  EXPECT_NEAR(hit.t, 2.001f, 1e-5);  // the ceiling
+  EXPECT_TRUE(scene.occluded(up, 0, 1.0f));
+  EXPECT_FALSE(scene.occluded(up, 0, 1.0f, &onA));
+  EXPECT_TRUE(scene.occluded(up, 0, 3.0f, &onA));
+  // Leaving A does not skip B, a primitive of the same geometry.
+  const Ray upB{{0, -1e-3f, 1.5f}, {0, 1, 0}};
+  EXPECT_TRUE(scene.occluded(upB, 0, 1.0f, &onA));
+  // A sphere is not flat: a ray leaving it inwards still meets its far side.
+  const Ray through{{0, 0, 5.001f}, {0, 0, 1}};
+  ASSERT_TRUE(scene.intersect(through, 0, 1e30f, RayKind::Secondary, hit, &onSphere));
+  EXPECT_EQ(hit.geomID, onSphere.geomID);
+  EXPECT_NEAR(hit.t, 1.999f, 1e-4);
+  EXPECT_TRUE(scene.occluded(through, 0, 1e30f, &onSphere));
 }
 
 TEST(EmbreeSceneTest, TriangleMeshHitRebuildsTheSurface) {
