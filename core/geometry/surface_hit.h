@@ -16,6 +16,7 @@ struct SurfaceHit {
   // other. Zero except on meshes with interpolated normals, where it lifts p from the flat triangle
   // towards the smooth surface the normals describe (the shadow terminator, docs/numerics.md).
   Vec3 shadowLift[2];
+  bool hasShadowLift = false;  // shadowLift set (a smooth mesh); false: both are zero
   bool hasUV = false;
 };
 

@@ -61,6 +61,7 @@ void liftTowardsSmoothSurface(SurfaceHit& h, const std::array<Vec3, 3>& p, const
   }
   h.shadowLift[0] = front;
   h.shadowLift[1] = back;
+  h.hasShadowLift = true;
 }
 
 }  // namespace

@@ -184,7 +184,8 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
 }
 
 void Integrator::setShadowOrigin(Shading& sh, bool outside) {
-  const Vec3 lift = sh.hit.shadowLift[outside ? 0 : 1];
+  // The flag first: the lift is read (and compared, three floats) only where a mesh set it.
+  const Vec3 lift = sh.hit.hasShadowLift ? sh.hit.shadowLift[outside ? 0 : 1] : Vec3(0.0f);
   if (lift == Vec3(0.0f)) {  // every shape but a smooth mesh: the hit itself, bit for bit
     sh.shadowP = sh.hit.p;
     sh.shadowPError = sh.hit.pError;
