@@ -62,16 +62,23 @@ void shapeBounds(const RTCBoundsFunctionArguments* args) {
 }
 
 template <class Shape>
-inline bool hitOne(const ShapeGroup<Shape>* group, unsigned primID, RTCRayN* ray, unsigned N, unsigned i,
-                   float& t) {
+inline bool hitOne(const Shape& shape, RTCRayN* ray, unsigned N, unsigned i, float& t) {
   const Ray r{{RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i)},
               {RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i)}};
-  return group->shapes[primID].intersect(r, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t);
+  return shape.intersect(r, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t);
 }
+
+// Shapes that also test a whole packet at once (Shape::intersectLanes, e.g. Rectangle).
+template <class S, class = void>
+struct HasIntersectLanes : std::false_type {};
+template <class S>
+struct HasIntersectLanes<S, std::void_t<decltype(std::declval<const S&>().intersectLanes(
+                                std::declval<const RayLanes&>(), 0, nullptr, nullptr))>> : std::true_type {};
 
 // The callbacks' lane loops with the packet width N a constant where it is one of the widths we
 // trace (1 for single rays, EmbreeScene::kPacketSize for camera packets): the SoA field addresses
-// are then fixed offsets instead of multiplications by a runtime N.
+// are then fixed offsets instead of multiplications by a runtime N, and a shape's packet test can
+// run. Any other width (Embree may split or regroup) goes lane by lane with a runtime N.
 template <class Lanes>
 inline void forPacketWidth(unsigned N, Lanes&& lanes) {
   constexpr unsigned kPacket = unsigned(EmbreeScene::kPacketSize);
@@ -80,28 +87,50 @@ inline void forPacketWidth(unsigned N, Lanes&& lanes) {
   else lanes(N);
 }
 
+// Which of a packet's lanes hit the shape, and where: the shape's packet test where it has one and
+// the width is a constant it takes, else intersect() lane by lane.
+template <class Shape, class Width>
+inline void packetHits(const Shape& shape, RTCRayN* ray, const int* valid, Width width, int* hit, float* t) {
+  const unsigned N = width;
+  if constexpr (HasIntersectLanes<Shape>::value && !std::is_same_v<Width, unsigned>) {
+    if constexpr (Width::value > 1 && Width::value <= unsigned(RayLanes::kMaxLanes)) {
+      const RayLanes lanes{&RTCRayN_org_x(ray, N, 0), &RTCRayN_org_y(ray, N, 0), &RTCRayN_org_z(ray, N, 0),
+                           &RTCRayN_dir_x(ray, N, 0), &RTCRayN_dir_y(ray, N, 0), &RTCRayN_dir_z(ray, N, 0),
+                           &RTCRayN_tnear(ray, N, 0), &RTCRayN_tfar(ray, N, 0)};
+      shape.intersectLanes(lanes, int(N), hit, t);
+      for (unsigned i = 0; i < N; ++i) hit[i] &= valid[i] == -1;
+      return;
+    }
+  }
+  for (unsigned i = 0; i < N; ++i) hit[i] = valid[i] == -1 && hitOne(shape, ray, N, i, t[i]);
+}
+
+constexpr unsigned kMaxPacketWidth = 16;  // Embree's widest packet (RTCRayHit16)
+
 template <class Shape, bool SkipForShadows>
 void shapeIntersect(const RTCIntersectFunctionNArguments* args) {
   if (SkipForShadows && rayKindOf(args->context) == RayKind::Shadow) return;
   if (leavesPrimitive<Shape>(args->context, args->geomID, args->primID)) return;
   const auto* group = static_cast<const ShapeGroup<Shape>*>(args->geometryUserPtr);
+  const Shape& shape = group->shapes[args->primID];
   forPacketWidth(args->N, [&](auto width) {
     const unsigned N = width;
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
-    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+    RTCHitN* h = RTCRayHitN_HitN(args->rayhit, N);
+    int hit[kMaxPacketWidth];
+    float t[kMaxPacketWidth];
+    packetHits(shape, ray, args->valid, width, hit, t);
     for (unsigned i = 0; i < N; ++i) {
-      if (args->valid[i] != -1) continue;
-      float t;
-      if (!hitOne(group, args->primID, ray, N, i, t)) continue;
-      RTCRayN_tfar(ray, N, i) = t;
-      RTCHitN_Ng_x(hit, N, i) = 0;
-      RTCHitN_Ng_y(hit, N, i) = 0;
-      RTCHitN_Ng_z(hit, N, i) = 1;
-      RTCHitN_u(hit, N, i) = 0;
-      RTCHitN_v(hit, N, i) = 0;
-      RTCHitN_primID(hit, N, i) = args->primID;
-      RTCHitN_geomID(hit, N, i) = args->geomID;
-      RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
+      if (!hit[i]) continue;
+      RTCRayN_tfar(ray, N, i) = t[i];
+      RTCHitN_Ng_x(h, N, i) = 0;
+      RTCHitN_Ng_y(h, N, i) = 0;
+      RTCHitN_Ng_z(h, N, i) = 1;
+      RTCHitN_u(h, N, i) = 0;
+      RTCHitN_v(h, N, i) = 0;
+      RTCHitN_primID(h, N, i) = args->primID;
+      RTCHitN_geomID(h, N, i) = args->geomID;
+      RTCHitN_instID(h, N, i, 0) = args->context->instID[0];
     }
   });
 }
@@ -111,12 +140,12 @@ void shapeOccluded(const RTCOccludedFunctionNArguments* args) {
   if (SkipForShadows) return;  // lights never block shadow rays; occlusion queries are shadow rays
   if (leavesPrimitive<Shape>(args->context, args->geomID, args->primID)) return;
   const auto* group = static_cast<const ShapeGroup<Shape>*>(args->geometryUserPtr);
+  const Shape& shape = group->shapes[args->primID];
   forPacketWidth(args->N, [&](auto width) {
     const unsigned N = width;
     for (unsigned i = 0; i < N; ++i) {
-      if (args->valid[i] != -1) continue;
       float t;
-      if (hitOne(group, args->primID, args->ray, N, i, t))
+      if (args->valid[i] == -1 && hitOne(shape, args->ray, N, i, t))
         RTCRayN_tfar(args->ray, N, i) = -std::numeric_limits<float>::infinity();
     }
   });

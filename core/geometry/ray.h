@@ -15,6 +15,12 @@ struct Ray {
   Vec3 o, d;  // d need not be unit length; t is measured in units of |d|
 };
 
+// Up to kMaxLanes rays as arrays of their components (the layout of Embree's ray packets).
+struct RayLanes {
+  static constexpr int kMaxLanes = 8;
+  const float *ox, *oy, *oz, *dx, *dy, *dz, *tmin, *tmax;
+};
+
 struct Bounds3 {
   Vec3 lo{std::numeric_limits<float>::infinity()};
   Vec3 hi{-std::numeric_limits<float>::infinity()};

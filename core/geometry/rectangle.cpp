@@ -2,6 +2,7 @@
 #include "core/geometry/rectangle.h"
 
 #include <cmath>
+#include <limits>
 
 namespace specula {
 
@@ -69,6 +70,29 @@ bool Rectangle::intersect(const Ray& ray, float tmin, float tmax, float& tHit) c
   if (!(s >= 0.0 && s <= 1.0 && v >= 0.0 && v <= 1.0)) return false;
   tHit = tf;
   return true;
+}
+
+void Rectangle::intersectLanes(const RayLanes& r, int n, int* hit, float* tHit) const {
+  // The operations of intersect(), in its order, for every lane; its early exits become masks
+  // combined with & and | (a branch in the loop would stop the vectoriser).
+  constexpr double kMax = std::numeric_limits<double>::max();  // |x| <= kMax: finite, not NaN
+  for (int i = 0; i < n; ++i) {
+    const double dx = r.dx[i], dy = r.dy[i], dz = r.dz[i];
+    const double ox = r.ox[i], oy = r.oy[i], oz = r.oz[i];
+    const float tmin = r.tmin[i], tmax = r.tmax[i];
+    const double denom = nd_[0] * dx + nd_[1] * dy + nd_[2] * dz;
+    const double num = kd_ - (nd_[0] * ox + nd_[1] * oy + nd_[2] * oz);
+    const bool behind = (tmin >= 0.0f) & ((num == 0.0) | ((num < 0.0) != (denom < 0.0)));
+    const double t = num / denom;
+    const float tf = float(t);
+    const double qx = ox + t * dx - corner_.x, qy = oy + t * dy - corner_.y, qz = oz + t * dz - corner_.z;
+    const double s = dud_[0] * qx + dud_[1] * qy + dud_[2] * qz;
+    const double v = dvd_[0] * qx + dvd_[1] * qy + dvd_[2] * qz;
+    const bool ok = (denom != 0.0) & (std::fabs(denom) <= kMax) & !behind & (std::fabs(t) <= kMax) &
+                    (tf > tmin) & (tf < tmax) & (s >= 0.0) & (s <= 1.0) & (v >= 0.0) & (v <= 1.0);
+    hit[i] = ok;
+    tHit[i] = tf;
+  }
 }
 
 SurfaceHit Rectangle::surface(const Ray& ray, float tHit, bool) const {  // uv is cheap here: always

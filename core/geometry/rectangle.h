@@ -17,6 +17,10 @@ class Rectangle {
   Rectangle(Vec3 corner, Vec3 edgeU, Vec3 edgeV);
   Bounds3 bounds() const;
   bool intersect(const Ray& ray, float tmin, float tmax, float& tHit) const;
+  // intersect() for n <= RayLanes::kMaxLanes rays at once: hit[i] and tHit[i] as intersect() gives
+  // them for ray i, bit for bit (tHit[i] is unspecified where hit[i] is 0). Written without early
+  // exits, lane by lane, so that the compiler vectorises it (a camera packet meeting a floor).
+  void intersectLanes(const RayLanes& rays, int n, int* hit, float* tHit) const;
   // parametric: uv and dp/du, dp/dv too (what textures and normal maps read; see shape_list.h).
   SurfaceHit surface(const Ray& ray, float tHit, bool parametric = true) const;
   Vec3 corner() const { return corner_; }

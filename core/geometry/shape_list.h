@@ -8,6 +8,9 @@
 //   static constexpr bool kFlat;        true when a ray leaving one of its primitives can never hit
 //                                       that primitive again (a plane is crossed once): shadow and
 //                                       secondary rays then skip it (EmbreeScene's `leaving`)
+// and may provide (core/embree/user_geometry.h uses it for camera packets where it exists)
+//   void intersectLanes(const RayLanes&, int n, int* hit, float* tHit) const;
+//                                       intersect() for n rays at once, bit for bit, vectorisable
 //   explicit Shape(const Desc&);
 //   Bounds3 bounds() const;
 //   bool intersect(const Ray&, float tmin, float tmax, float& tHit) const;

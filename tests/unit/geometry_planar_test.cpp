@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "core/geometry/plane.h"
@@ -363,6 +364,57 @@ TEST(RectangleTest, RandomRaysMatchLongDoubleReference) {
   std::printf("[rectangle] hits %d misses %d disagreements %d (max edge distance %.2Le): max rel t %.3Le, "
               "normal %.3Le, uv err / conditioned tol %.3Lf, point (relative) %.3Le, distance / pError bound %.3Lf\n",
               hits, misses, disagreements, maxEdgeDisagree, maxRelT, maxN, maxUV, maxP, maxDistOverBound);
+}
+
+// intersectLanes (the camera packets' test) against intersect() lane by lane: the same hit and, bit
+// for bit, the same t, on random rays and on every early exit of intersect(): parallel rays, a zero
+// direction, non-finite components, the plane behind or under the origin, tmin > 0, a short tmax.
+TEST(RectangleTest, PacketTestMatchesTheSingleRayTestBitForBit) {
+  Rng rng(580);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int hits = 0, lanes = 0;
+  for (int packet = 0; packet < 4000; ++packet) {
+    const RectCase rc = randomRect(rng);
+    const Rectangle rect(rc.corner, rc.eu, rc.ev);
+    const LV n = normalizeL(crossL(LV(rc.eu), LV(rc.ev)));
+    const LD size = lengthL(LV(rc.eu)) + lengthL(LV(rc.ev));
+    const int count = rng.integer(1, RayLanes::kMaxLanes);
+    float ox[8], oy[8], oz[8], dx[8], dy[8], dz[8], tmin[8], tmax[8];
+    for (int i = 0; i < count; ++i) {
+      const LV target = LV(rc.corner) + LV(rc.eu) * rng.uni(-0.25, 1.25) + LV(rc.ev) * rng.uni(-0.25, 1.25);
+      const LV o = target + normalizeL(n * rng.uni(-1, 1) + rng.dir() * 0.7) * (size * rng.logUni(0.05, 20));
+      Vec3 of = toF(o), df = toF((target - LV(of)) * rng.logUni(1e-2, 1e2));
+      tmin[i] = 0.0f;
+      tmax[i] = kInf;
+      switch (rng.integer(0, 9)) {
+        case 0: df = -df; break;                                    // the plane behind the origin
+        case 1: df = toF(crossL(n, rng.dir())); break;              // (nearly) parallel to the plane
+        case 2: df = Vec3(0.0f); break;
+        case 3: of = toF(target); break;                            // starts on the plane
+        case 4: tmin[i] = float(rng.uni(0.2, 1.2)); break;          // tmin > 0: no sign shortcut
+        case 5: tmax[i] = float(rng.uni(0.5, 1.5)); break;          // may end before the plane
+        case 6: (rng.integer(0, 1) ? df.y : of.x) = rng.integer(0, 1) ? nan : kInf; break;
+        default: break;
+      }
+      ox[i] = of.x, oy[i] = of.y, oz[i] = of.z, dx[i] = df.x, dy[i] = df.y, dz[i] = df.z;
+    }
+    int hit[8];
+    float t[8];
+    rect.intersectLanes({ox, oy, oz, dx, dy, dz, tmin, tmax}, count, hit, t);
+    for (int i = 0; i < count; ++i, ++lanes) {
+      float tOne = -1;
+      const bool one = rect.intersect({{ox[i], oy[i], oz[i]}, {dx[i], dy[i], dz[i]}}, tmin[i], tmax[i], tOne);
+      ASSERT_EQ(hit[i] != 0, one) << "packet " << packet << " lane " << i;
+      if (!one) continue;
+      ++hits;
+      uint32_t a, b;
+      std::memcpy(&a, &t[i], 4);
+      std::memcpy(&b, &tOne, 4);
+      EXPECT_EQ(a, b) << "packet " << packet << " lane " << i;
+    }
+  }
+  EXPECT_GT(hits, lanes / 5);
+  EXPECT_LT(hits, lanes * 4 / 5);
 }
 
 TEST(RectangleTest, KnownParallelogram) {
