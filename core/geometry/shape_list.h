@@ -8,15 +8,15 @@
 //   static constexpr bool kFlat;        true when a ray leaving one of its primitives can never hit
 //                                       that primitive again (a plane is crossed once): shadow and
 //                                       secondary rays then skip it (EmbreeScene's `leaving`)
-// and may provide (core/embree/user_geometry.h uses it for camera packets where it exists)
-//   void intersectLanes(const RayLanes&, int n, int* hit, float* tHit) const;
-//                                       intersect() for n rays at once, bit for bit, vectorisable
 //   explicit Shape(const Desc&);
 //   Bounds3 bounds() const;
 //   bool intersect(const Ray&, float tmin, float tmax, float& tHit) const;
 //   SurfaceHit surface(const Ray&, float tHit, bool parametric = true) const;
 //                                       parametric false: uv and tangents may be left unset (hasUV
 //                                       false); the sphere and the ellipsoid then skip their trigonometry
+// and may provide (core/embree/user_geometry.h uses it for camera packets where it exists)
+//   void intersectLanes(const RayLanes&, int n, int* hit, float* tHit) const;
+//                                       intersect() for n rays at once, bit for bit, vectorisable
 // Triangle meshes are Embree's own triangles, one geometry per mesh (MeshDesc).
 //
 // A new analytic primitive is its own header and source, one entry below, and its parser in
