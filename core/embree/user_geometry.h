@@ -92,17 +92,15 @@ inline void forPacketWidth(unsigned N, Lanes&& lanes) {
 template <class Shape, class Width>
 inline void packetHits(const Shape& shape, RTCRayN* ray, const int* valid, Width width, int* hit, float* t) {
   const unsigned N = width;
-  if constexpr (HasIntersectLanes<Shape>::value && !std::is_same_v<Width, unsigned>) {
-    if constexpr (Width::value > 1 && Width::value <= unsigned(RayLanes::kMaxLanes)) {
-      const RayLanes lanes{&RTCRayN_org_x(ray, N, 0), &RTCRayN_org_y(ray, N, 0), &RTCRayN_org_z(ray, N, 0),
-                           &RTCRayN_dir_x(ray, N, 0), &RTCRayN_dir_y(ray, N, 0), &RTCRayN_dir_z(ray, N, 0),
-                           &RTCRayN_tnear(ray, N, 0), &RTCRayN_tfar(ray, N, 0)};
-      shape.intersectLanes(lanes, int(N), hit, t);
-      for (unsigned i = 0; i < N; ++i) hit[i] &= valid[i] == -1;
-      return;
-    }
+  if constexpr (HasIntersectLanes<Shape>::value && Width() > 1u && Width() <= unsigned(RayLanes::kMaxLanes)) {
+    const RayLanes lanes{&RTCRayN_org_x(ray, N, 0), &RTCRayN_org_y(ray, N, 0), &RTCRayN_org_z(ray, N, 0),
+                         &RTCRayN_dir_x(ray, N, 0), &RTCRayN_dir_y(ray, N, 0), &RTCRayN_dir_z(ray, N, 0),
+                         &RTCRayN_tnear(ray, N, 0), &RTCRayN_tfar(ray, N, 0)};
+    shape.intersectLanes(lanes, int(N), hit, t);
+    for (unsigned i = 0; i < N; ++i) hit[i] &= valid[i] == -1;
+  } else {
+    for (unsigned i = 0; i < N; ++i) hit[i] = valid[i] == -1 && hitOne(shape, ray, N, i, t[i]);
   }
-  for (unsigned i = 0; i < N; ++i) hit[i] = valid[i] == -1 && hitOne(shape, ray, N, i, t[i]);
 }
 
 constexpr unsigned kMaxPacketWidth = 16;  // Embree's widest packet (RTCRayHit16)

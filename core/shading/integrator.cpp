@@ -175,8 +175,9 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
           }
         }
       }
-      // x / 1 is x exactly: most scenes take one sample per light and skip the division's latency.
-      if (!Light::kDelta && count > 1) acc = acc / float(count);
+      // x / 1 is x exactly: most scenes take one sample per light (delta lights always) and skip
+      // the division's latency.
+      if (count > 1) acc = acc / float(count);
       sum += acc;
     }
   });
