@@ -206,6 +206,36 @@ bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax, const HitReco
   return r.tfar < 0;  // Embree sets tfar = -inf on any hit
 }
 
+void EmbreeScene::occludedPacket(const Ray* rays, const float* tmax, const HitRecord* const* leaving, int count,
+                                 bool* occluded) const {
+  detail::TraceContext ctx;
+  rtcInitIntersectContext(&ctx.base);
+  ctx.kind = RayKind::Shadow;
+  unsigned leavingGeomID[kPacketSize], leavingPrimID[kPacketSize];
+  ctx.laneLeavingGeomID = leavingGeomID;
+  ctx.laneLeavingPrimID = leavingPrimID;
+  RTCRay8 r;
+  alignas(32) int valid[kPacketSize];
+  for (int i = 0; i < kPacketSize; ++i) {
+    const int k = i < count ? i : 0;  // lanes past count repeat ray 0, masked off
+    const bool use = i < count && traceable(rays[k], 0.0f, tmax[k]);
+    valid[i] = use ? -1 : 0;
+    const Ray& ray = rays[k];
+    r.org_x[i] = ray.o.x; r.org_y[i] = ray.o.y; r.org_z[i] = ray.o.z;
+    r.dir_x[i] = ray.d.x; r.dir_y[i] = ray.d.y; r.dir_z[i] = ray.d.z;
+    r.tnear[i] = 0.0f;
+    r.tfar[i] = tmax[k];
+    r.time[i] = 0.0f;
+    r.mask[i] = 0xffffffffu;
+    r.id[i] = unsigned(i);  // the callbacks find the lane's `leaving` by it
+    r.flags[i] = 0;
+    leavingGeomID[i] = leaving[k] ? leaving[k]->geomID : RTC_INVALID_GEOMETRY_ID;
+    leavingPrimID[i] = leaving[k] ? leaving[k]->primID : 0;
+  }
+  rtcOccluded8(valid, asScene(scene_), &ctx.base, &r);
+  for (int i = 0; i < count; ++i) occluded[i] = valid[i] != 0 && r.tfar[i] < 0;  // Embree's tfar = -inf
+}
+
 SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray, bool tangents, bool uvs) const {
   const GeomInfo& g = geoms_[hit.geomID];
   return g.surface(g.data, hit, ray, tangents, uvs);

@@ -51,6 +51,10 @@ class EmbreeScene {
   void intersectCameraPacket(const Ray* rays, int count, HitRecord* records, bool* hits) const;
   // Any hit in [tmin, tmax] (area lights ignored): opaque visibility.
   bool occluded(const Ray& ray, float tmin, float tmax, const HitRecord* leaving = nullptr) const;
+  // occluded(rays[i], 0, tmax[i], leaving[i]) into occluded[i] for count <= kPacketSize rays traced
+  // as one packet (rtcOccluded8): the shadow rays of neighbouring pixels' hits.
+  void occludedPacket(const Ray* rays, const float* tmax, const HitRecord* const* leaving, int count,
+                      bool* occluded) const;
 
   // tangents = false lets triangle hits skip dpdu/dpdv, uvs = false their uv too (then hasUV is
   // false); analytic shapes always compute both.

@@ -19,6 +19,10 @@ struct TraceContext {
   RayKind kind;
   // The primitive the ray leaves (EmbreeScene::intersect's and occluded's `leaving`), if any.
   unsigned leavingGeomID = RTC_INVALID_GEOMETRY_ID, leavingPrimID = 0;
+  // A packet of shadow rays whose lanes leave different primitives (EmbreeScene::occludedPacket):
+  // the primitive each lane leaves, by ray id; null otherwise.
+  const unsigned* laneLeavingGeomID = nullptr;
+  const unsigned* laneLeavingPrimID = nullptr;
   void leave(unsigned geomID, unsigned primID) {
     leavingGeomID = geomID;
     leavingPrimID = primID;
@@ -37,6 +41,14 @@ inline bool leavesPrimitive(const RTCIntersectContext* ctx, unsigned geomID, uns
   if constexpr (!Shape::kFlat) return false;
   const TraceContext& c = traceContextOf(ctx);
   return c.leavingPrimID == primID && c.leavingGeomID == geomID;
+}
+
+// The same for one lane of a packet whose lanes leave different primitives.
+template <class Shape>
+inline bool laneLeavesPrimitive(const RTCIntersectContext* ctx, unsigned id, unsigned geomID, unsigned primID) {
+  if constexpr (!Shape::kFlat) return false;
+  const TraceContext& c = traceContextOf(ctx);
+  return c.laneLeavingGeomID && c.laneLeavingPrimID[id] == primID && c.laneLeavingGeomID[id] == geomID;
 }
 
 // Embree's BVH works only within |x| <= FLT_LARGE (1.844e18): a primitive whose bounds reach past
@@ -143,7 +155,9 @@ void shapeOccluded(const RTCOccludedFunctionNArguments* args) {
     const unsigned N = width;
     for (unsigned i = 0; i < N; ++i) {
       float t;
-      if (args->valid[i] == -1 && hitOne(shape, args->ray, N, i, t))
+      if (args->valid[i] == -1 &&
+          !laneLeavesPrimitive<Shape>(args->context, RTCRayN_id(args->ray, N, i), args->geomID, args->primID) &&
+          hitOne(shape, args->ray, N, i, t))
         RTCRayN_tfar(args->ray, N, i) = -std::numeric_limits<float>::infinity();
     }
   });

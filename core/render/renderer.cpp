@@ -177,13 +177,14 @@ void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& b
 
 void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buf, uint64_t& rays) const {
   constexpr int kLanes = EmbreeScene::kPacketSize;
-  const Integrator integrator(scene_);
+  Integrator integrator(scene_);
   TraceStats stats;
   const int w = tile.x1 - tile.x0;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += kLanes) {
       // The active pixels of this row segment; one packet per sample index, so each pixel still
-      // adds its samples in order (the sums match renderTile's bit for bit).
+      // adds its samples in order (the sums match renderTile's bit for bit). The packet's first
+      // hits trace their shadow rays as packets too (Integrator::radiancePacket).
       int xs[kLanes], lanes = 0;
       PixelSums px[kLanes];
       for (int x = x0; x < std::min(x0 + kLanes, tile.x1); ++x) {
@@ -202,10 +203,19 @@ void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuf
           camRays[l] = cameraRay(xs[l], y, samplers[l]);
         }
         scene_.embree().intersectCameraPacket(camRays, lanes, recs, hits);
+        const HitRecord* hitOf[kLanes];
+        RatioTerms terms[kLanes];
+        RatioTerms* termsOf[kLanes];
         for (int l = 0; l < lanes; ++l) {
-          const HitRecord* hit = hits[l] ? &recs[l] : nullptr;
-          addSample(px[l], s, [&](RatioTerms* t) { return integrator.radiance(camRays[l], hit, samplers[l], stats, t); });
+          hitOf[l] = hits[l] ? &recs[l] : nullptr;
+          termsOf[l] = ratio() ? &terms[l] : nullptr;
         }
+        Color colours[kLanes];
+        integrator.radiancePacket(camRays, hitOf, samplers, lanes, stats, termsOf, colours);
+        for (int l = 0; l < lanes; ++l) addSample(px[l], s, [&](RatioTerms* t) {
+          if (t) *t = terms[l];
+          return colours[l];
+        });
       }
       for (int l = 0; l < lanes; ++l) store(px[l], size_t(y - tile.y0) * w + (xs[l] - tile.x0), pass.count, buf);
     }

@@ -1,6 +1,9 @@
 #include "core/shading/integrator.h"
 
+#include <algorithm>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <type_traits>
 
 #include "core/shading/blinn_phong.h"
@@ -27,11 +30,37 @@ struct Integrator::Shading {
   Vec3 ngF;  // geometric normal on the viewer's side
   Vec3 nsF;  // shading normal on the viewer's side (normal-mapped, corrected)
   Vec3 wo;   // towards the viewer, unit
+  bool outside;  // the viewer is on the geometric normal's side
   Vec3 shadowP, shadowPError;  // where shadow rays start from, before the offset, and its error bound
   bool lifted;                 // shadowP is not the hit (a smooth mesh)
   Color rho;
   const Material* material;
 };
+
+// One light's share of a shading point's direct light, its samples summed in their order.
+struct Integrator::LightTally {
+  Color acc{0.0f};          // brdf * radiance * cos_s * scale * visibility
+  float unshadowed = 0.0f;  // cos_s * scale, when analytic
+  float shadowed = 0.0f;    // the same times visibility
+  uint32_t count = 1;       // the light's samples at this point
+  bool analytic = false;    // the closed form is wanted (and the light has one)
+  float closedForm = 0.0f;  // the light's unshadowedCosine at the shading normal, when analytic
+  Color radiance{0.0f};     // the light's radiance, when analytic
+};
+
+struct Integrator::ShadowQuery {
+  Ray ray;
+  float tmax;
+};
+
+Integrator::Integrator(const PreparedScene& scene) : scene_(scene) {
+  int samples = 0;  // light samples per shading point, at most
+  scene.lights().forEachType([&](const auto& lights) {
+    using Light = typename std::decay_t<decltype(lights)>::value_type;
+    samples += int(lights.size()) * (Light::kDelta ? 1 : scene.settings().lightSamples);
+  });
+  if (!scene.features().transmission && samples <= kMaxDeferredSamples) deferred_ = std::make_unique<DeferredLanes>();
+}
 
 Color Integrator::radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
   return trace(ray, RayKind::Camera, 0, 1.0f, 1, sampler, stats, ratio, nullptr);
@@ -52,6 +81,19 @@ Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, u
   return shade(ray, hit ? &rec : nullptr, depth, weight, pathId, sampler, stats, ratio);
 }
 
+void Integrator::orient(Shading& sh, const Material& m) const {
+  const Vec3 ng = sh.hit.ng;
+  const bool outside = dot(sh.wo, ng) >= 0.0f;
+  sh.outside = outside;
+  sh.ngF = outside ? ng : -ng;
+  Vec3 ns = sh.hit.ns;
+  if (m.normalMap >= 0 && sh.hit.hasUV) ns = applyNormalMap(sh.hit, scene_.textures()[m.normalMap].eval(sh.hit.uv));
+  sh.nsF = outside ? ns : -ns;
+  if (sh.nsF != sh.ngF) sh.nsF = ensureValidReflection(sh.ngF, sh.wo, sh.nsF);
+  setShadowOrigin(sh, outside);
+  sh.rho = m.color.texture >= 0 ? scene_.textures()[m.color.texture].eval(sh.hit.uv) : m.color.constant;
+}
+
 Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
                         const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
   if (!hit) return scene_.background();
@@ -66,22 +108,22 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
   const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;  // only textures read uv
   // Built in place and referred to by Shading (see there).
   const SurfaceHit surface = embree.surface(rec, ray, m.normalMap >= 0, uvs);
-  const Vec3 ng = surface.ng;
   Shading sh(rec, surface, -ray.d, m);
-  const bool outside = dot(sh.wo, ng) >= 0.0f;
-  sh.ngF = outside ? ng : -ng;
-  Vec3 ns = surface.ns;
-  if (m.normalMap >= 0 && sh.hit.hasUV) ns = applyNormalMap(sh.hit, scene_.textures()[m.normalMap].eval(sh.hit.uv));
-  sh.nsF = outside ? ns : -ns;
-  if (sh.nsF != sh.ngF) sh.nsF = ensureValidReflection(sh.ngF, sh.wo, sh.nsF);
-  setShadowOrigin(sh, outside);
-  sh.rho = m.color.texture >= 0 ? scene_.textures()[m.color.texture].eval(sh.hit.uv) : m.color.constant;
+  orient(sh, m);
 
   Color result(0.0f);
   const float diffuseWeight = 1.0f - m.reflect - m.transmit;
   if (diffuseWeight > 0.0f) result += direct(sh, pathId, sampler, stats, weight * diffuseWeight, ratio) * diffuseWeight;
   if (depth >= scene_.settings().maxDepth) return result;
+  addSecondary(sh, depth, weight, pathId, sampler, stats, ratio, result);
+  return result;
+}
 
+void Integrator::addSecondary(const Shading& sh, int depth, float weight, uint32_t pathId,
+                              const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio,
+                              Color& result) const {
+  const Material& m = *sh.material;
+  const bool outside = sh.outside;
   float reflectW = m.reflect, transmitW = 0.0f;
   Vec3 wt;
   if (m.transmit > 0.0f) {
@@ -107,28 +149,27 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
     const Vec3 wr = reflect(sh.wo, sh.nsF);
     const Ray r{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wr), wr};
     result +=
-        trace(r, RayKind::Secondary, depth + 1, weight * reflectW, pathId * 2, sampler, stats, ratio, &rec) * reflectW;
+        trace(r, RayKind::Secondary, depth + 1, weight * reflectW, pathId * 2, sampler, stats, ratio, &sh.rec) * reflectW;
   }
   if (transmitW > 0.0f && weight * transmitW >= minWeight) {
     const Ray r{offsetRayOrigin(sh.hit.p, sh.hit.pError, sh.hit.ng, wt), wt};
     result += trace(r, RayKind::Secondary, depth + 1, weight * transmitW, pathId * 2 + 1, sampler, stats, ratio,
-                    &rec) *
+                    &sh.rec) *
               transmitW;
   }
-  return result;
 }
 
-Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats,
-                         float weight, RatioTerms* ratio) const {
-  const Material& m = *sh.material;
+bool Integrator::wantsClosedForm(const Shading& sh, const RatioTerms* ratio) const {
+  if (isBlack(sh.rho * kInvPi)) return false;
+  return scene_.settings().directEstimator == DirectEstimator::ControlVariate || ratio;
+}
+
+template <class OnSample, class OnLight>
+inline void Integrator::forEachLightSample(const Shading& sh, uint32_t pathId, const PixelSampler& sampler,
+                                           bool analytic, OnSample&& onSample, OnLight&& onLight) const {
   const Vec3 p = sh.hit.p;
   const RenderSettings& settings = scene_.settings();
   const LightSampleSettings how{uint32_t(settings.lightSamples), settings.lightSampling};
-  auto brdf = [&](Vec3 wi) { return blinnPhong(sh.rho, m.specular, m.shininess, sh.nsF, sh.wo, wi); };
-  const Color diffuse = sh.rho * kInvPi;  // blinnPhong's Lambert term
-  const bool controlVariate = settings.directEstimator == DirectEstimator::ControlVariate && !isBlack(diffuse);
-  const bool ratioTerms = ratio && !isBlack(diffuse);
-  Color sum(0.0f);
   int sampledLight = 0;  // among the lights that draw random numbers: picks their sample dimensions
   scene_.lights().forEachType([&](const auto& lights) {
     using Light = typename std::decay_t<decltype(lights)>::value_type;
@@ -136,52 +177,182 @@ Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler&
       const int dimension = Light::kDelta ? 0 : sampledLight++;
       const auto at = light.at(p, how);
       if (!at.lit()) continue;
-      const uint32_t count = at.count();
+      LightTally t;
+      t.count = at.count();
       // The control variate and the ratio estimator: every sample's unshadowed diffuse light counts
       // (also where the cut below drops the sample, so that it is an unbiased estimate of the closed
       // form).
-      const bool analytic = Light::kAnalytic && (controlVariate || ratioTerms);
-      Color acc(0.0f);
-      float unshadowed = 0.0f;  // sum of cos_s * scale over the samples, when analytic
-      float shadowed = 0.0f;    // the same times visibility
-      for (uint32_t j = 0; j < count; ++j) {
+      t.analytic = Light::kAnalytic && analytic;
+      for (uint32_t j = 0; j < t.count; ++j) {
         LightSample s;
-        const Vec2 u = Light::kDelta ? Vec2(0.5f, 0.5f) : sampler.get2D(lightDimension(dimension, pathId), j, count);
+        const Vec2 u = Light::kDelta ? Vec2(0.5f, 0.5f) : sampler.get2D(lightDimension(dimension, pathId), j, t.count);
         if (!at.sample(u, s)) continue;
-        const Vec3 wi = s.wi;
-        const float cosS = dot(sh.nsF, wi);
+        const float cosS = dot(sh.nsF, s.wi);
         if (cosS <= 0.0f) continue;
         const float cosWeight = cosS * s.scale;
-        if (analytic) unshadowed += cosWeight;
+        if (t.analytic) t.unshadowed += cosWeight;
         // Light from behind the geometric surface is cut off, except at a lifted shading point of a
         // smooth mesh, where the shadow ray decides (setShadowOrigin).
-        if (dot(sh.ngF, wi) <= 0.0f && !sh.lifted) continue;
-        const float v = s.atInfinity ? visibilityAlong(sh, wi, stats) : visibilityTo(sh, s.point, stats);
-        if (v <= 0.0f) continue;
-        acc += brdf(wi) * s.radiance * (cosWeight * v);
-        if (analytic) shadowed += cosWeight * v;
+        if (dot(sh.ngF, s.wi) <= 0.0f && !sh.lifted) continue;
+        onSample(t, s, cosWeight);
       }
       if constexpr (Light::kAnalytic) {  // only these samplers have the closed form
-        if (analytic) {
-          const float closedForm = float(at.unshadowedCosine(sh.nsF));
-          if (controlVariate) {
-            acc += diffuse * light.radiance * (closedForm * float(count) - unshadowed);
-          } else {
-            const Color seen = diffuse * light.radiance * weight;  // what the pixel takes of it
-            const float w = luminance(seen);
-            ratio->shadowed += seen * (shadowed / float(count));
-            ratio->unshadowed += w * (unshadowed / float(count));
-            ratio->analytic += w * closedForm;
-          }
+        if (t.analytic) {
+          t.closedForm = float(at.unshadowedCosine(sh.nsF));
+          t.radiance = light.radiance;
         }
       }
-      // x / 1 is x exactly: most scenes take one sample per light (delta lights always) and skip
-      // the division's latency.
-      if (count > 1) acc = acc / float(count);
-      sum += acc;
+      onLight(t);
     }
   });
+}
+
+inline void Integrator::accumulate(LightTally& t, const Shading& sh, Vec3 wi, Color radiance, float cosWeight,
+                                   float v) {
+  if (v <= 0.0f) return;
+  const Material& m = *sh.material;
+  t.acc += blinnPhong(sh.rho, m.specular, m.shininess, sh.nsF, sh.wo, wi) * radiance * (cosWeight * v);
+  if (t.analytic) t.shadowed += cosWeight * v;
+}
+
+inline Color Integrator::lightTotal(LightTally& t, const Shading& sh, float weight, RatioTerms* ratio) const {
+  if (t.analytic) {
+    const Color diffuse = sh.rho * kInvPi;  // blinnPhong's Lambert term
+    if (scene_.settings().directEstimator == DirectEstimator::ControlVariate) {
+      t.acc += diffuse * t.radiance * (t.closedForm * float(t.count) - t.unshadowed);
+    } else {
+      const Color seen = diffuse * t.radiance * weight;  // what the pixel takes of it
+      const float w = luminance(seen);
+      ratio->shadowed += seen * (t.shadowed / float(t.count));
+      ratio->unshadowed += w * (t.unshadowed / float(t.count));
+      ratio->analytic += w * t.closedForm;
+    }
+  }
+  // x / 1 is x exactly: most scenes take one sample per light (delta lights always) and skip the
+  // division's latency.
+  if (t.count > 1) t.acc = t.acc / float(t.count);
+  return t.acc;
+}
+
+inline Integrator::ShadowQuery Integrator::shadowQuery(const Shading& sh, const LightSample& s) {
+  if (s.atInfinity) return {Ray{offsetRayOrigin(sh.shadowP, sh.shadowPError, sh.hit.ng, s.wi), s.wi}, kInf};
+  const Vec3 origin = offsetRayOrigin(sh.shadowP, sh.shadowPError, sh.hit.ng, s.point - sh.shadowP);
+  return {Ray{origin, s.point - origin}, kShadowTMax};
+}
+
+Color Integrator::direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats,
+                         float weight, RatioTerms* ratio) const {
+  Color sum(0.0f);
+  forEachLightSample(
+      sh, pathId, sampler, wantsClosedForm(sh, ratio),
+      [&](LightTally& t, const LightSample& s, float cosWeight) {
+        const ShadowQuery q = shadowQuery(sh, s);
+        accumulate(t, sh, s.wi, s.radiance, cosWeight, visibility(q.ray, q.tmax, sh.rec, stats));
+      },
+      [&](LightTally& t) { sum += lightTotal(t, sh, weight, ratio); });
   return sum;
+}
+
+// radiancePacket's lanes, kept from their hits until their shadow rays are back: each lane's surface
+// and shading frame, its light samples waiting for their shadow rays, and its lights' tallies.
+// Allocated once per Integrator: as locals, their initialisers cleared some 5 KB per packet.
+struct Integrator::DeferredLanes {
+  struct Sample {
+    Vec3 wi;
+    Color radiance;
+    float cosWeight;
+    int tally;  // index into the lane's tallies
+  };
+  struct Lane {
+    SurfaceHit surface;
+    std::optional<Shading> shading;  // empty: a miss or a light
+    float diffuseWeight;
+    Sample samples[kMaxDeferredSamples];
+    ShadowQuery queries[kMaxDeferredSamples];
+    bool occluded[kMaxDeferredSamples];
+    LightTally tallies[kMaxDeferredSamples];
+    int sampleCount, tallyCount;
+  };
+  Lane lanes[kPacketSize];
+};
+
+Integrator::~Integrator() = default;
+
+void Integrator::radiancePacket(const Ray* rays, const HitRecord* const* hits, const PixelSampler* samplers, int n,
+                                TraceStats& stats, RatioTerms* const* ratio, Color* out) {
+  if (!deferred_) {
+    for (int l = 0; l < n; ++l) out[l] = radiance(rays[l], hits[l], samplers[l], stats, ratio[l]);
+    return;
+  }
+  const EmbreeScene& embree = scene_.embree();
+  int maxSamples = 0;
+  for (int l = 0; l < n; ++l) {
+    DeferredLanes::Lane& lane = deferred_->lanes[l];
+    lane.shading.reset();
+    lane.sampleCount = lane.tallyCount = 0;
+    ++stats.rays;  // the camera ray
+    const HitRecord* hit = hits[l];
+    if (!hit) {
+      out[l] = scene_.background();
+      continue;
+    }
+    const HitTarget target = embree.target(*hit);
+    if (target.kind == HitTarget::Kind::AreaLight) {
+      out[l] = scene_.areaLights()[target.index].emitted(rays[l].d);
+      continue;
+    }
+    const Material& m = scene_.materials()[scene_.objectMaterials()[target.index]];
+    const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;
+    lane.surface = embree.surface(*hit, rays[l], m.normalMap >= 0, uvs);
+    Shading& sh = lane.shading.emplace(*hit, lane.surface, -rays[l].d, m);
+    orient(sh, m);
+    lane.diffuseWeight = 1.0f - m.reflect - m.transmit;
+    if (lane.diffuseWeight <= 0.0f) continue;
+    forEachLightSample(
+        sh, 1, samplers[l], wantsClosedForm(sh, ratio[l]),
+        [&](LightTally&, const LightSample& s, float cosWeight) {
+          lane.samples[lane.sampleCount] = {s.wi, s.radiance, cosWeight, lane.tallyCount};
+          lane.queries[lane.sampleCount++] = shadowQuery(sh, s);
+        },
+        [&](LightTally& t) { lane.tallies[lane.tallyCount++] = t; });
+    maxSamples = std::max(maxSamples, lane.sampleCount);
+  }
+  // The lanes' j-th shadow rays as one packet: neighbouring pixels towards the same light sample.
+  for (int j = 0; j < maxSamples; ++j) {
+    Ray packet[kPacketSize];
+    float tmax[kPacketSize];
+    const HitRecord* leaving[kPacketSize];
+    bool occluded[kPacketSize];
+    int laneOf[kPacketSize], count = 0;
+    for (int l = 0; l < n; ++l) {
+      const DeferredLanes::Lane& lane = deferred_->lanes[l];
+      if (j >= lane.sampleCount) continue;
+      packet[count] = lane.queries[j].ray;
+      tmax[count] = lane.queries[j].tmax;
+      leaving[count] = &lane.shading->rec;
+      laneOf[count++] = l;
+    }
+    stats.rays += uint64_t(count);
+    embree.occludedPacket(packet, tmax, leaving, count, occluded);
+    for (int k = 0; k < count; ++k) deferred_->lanes[laneOf[k]].occluded[j] = occluded[k];
+  }
+  for (int l = 0; l < n; ++l) {
+    DeferredLanes::Lane& lane = deferred_->lanes[l];
+    if (!lane.shading) continue;
+    const Shading& sh = *lane.shading;
+    Color result(0.0f);
+    if (lane.diffuseWeight > 0.0f) {  // shade()'s direct(), its shadow rays traced above
+      for (int k = 0; k < lane.sampleCount; ++k) {
+        const DeferredLanes::Sample& s = lane.samples[k];
+        accumulate(lane.tallies[s.tally], sh, s.wi, s.radiance, s.cosWeight, lane.occluded[k] ? 0.0f : 1.0f);
+      }
+      Color sum(0.0f);
+      for (int k = 0; k < lane.tallyCount; ++k) sum += lightTotal(lane.tallies[k], sh, lane.diffuseWeight, ratio[l]);
+      result += sum * lane.diffuseWeight;
+    }
+    if (0 < scene_.settings().maxDepth) addSecondary(sh, 0, 1.0f, 1, samplers[l], stats, ratio[l], result);
+    out[l] = result;
+  }
 }
 
 void Integrator::setShadowOrigin(Shading& sh, bool outside) {
@@ -197,16 +368,6 @@ void Integrator::setShadowOrigin(Shading& sh, bool outside) {
   sh.shadowP = sh.hit.p + lift;
   sh.shadowPError = sh.hit.pError + abs(lift) * gammaBound(4) + abs(sh.shadowP) * gammaBound(1);
   sh.lifted = true;
-}
-
-float Integrator::visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const {
-  const Ray ray{offsetRayOrigin(sh.shadowP, sh.shadowPError, sh.hit.ng, wi), wi};
-  return visibility(ray, kInf, sh.rec, stats);
-}
-
-float Integrator::visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const {
-  const Vec3 origin = offsetRayOrigin(sh.shadowP, sh.shadowPError, sh.hit.ng, target - sh.shadowP);
-  return visibility(Ray{origin, target - origin}, kShadowTMax, sh.rec, stats);
 }
 
 inline float Integrator::visibility(const Ray& ray, float tmax, const HitRecord& leaving, TraceStats& stats) const {

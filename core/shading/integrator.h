@@ -4,6 +4,7 @@
 // with exact Fresnel when asked, total internal reflection, transparent shadows (product of the
 // transmit weights crossed) and area lights sampled light_samples times per shading point.
 #include <cstdint>
+#include <memory>
 
 #include "core/render/ratio_estimator.h"
 #include "core/render/sampler.h"
@@ -17,16 +18,34 @@ struct TraceStats {
 
 class Integrator {
  public:
-  explicit Integrator(const PreparedScene& scene) : scene_(scene) {}
+  // One per thread: radiancePacket keeps its lanes in the object.
+  explicit Integrator(const PreparedScene& scene);
+  ~Integrator();
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
   // Radiance along a camera ray. ratio: where the ratio estimator's terms of the sample go
   // (render.direct_estimator "ratio"; ratio_estimator.h), else null.
   Color radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio = nullptr) const;
   // The same for a camera ray already traced (in a packet): its closest hit, or null for a miss.
   Color radiance(const Ray& ray, const HitRecord* hit, const PixelSampler& sampler, TraceStats& stats,
                  RatioTerms* ratio = nullptr) const;
+  // radiance(rays[i], hits[i], samplers[i], stats, ratio[i]) into out[i], bit for bit, for n <=
+  // kPacketSize camera rays traced as one packet; where the scene lets them wait
+  // (batchesShadowRays()), the shadow rays of their first hits are traced together, the lanes' j-th
+  // light samples as one packet (EmbreeScene::occludedPacket). ratio[i] may be null.
+  static constexpr int kPacketSize = EmbreeScene::kPacketSize;
+  void radiancePacket(const Ray* rays, const HitRecord* const* hits, const PixelSampler* samplers, int n,
+                      TraceStats& stats, RatioTerms* const* ratio, Color* out);
+  // Opaque scenes (shadow rays need no walk through transmissive surfaces) whose shading points
+  // take at most kMaxDeferredSamples light samples.
+  static constexpr int kMaxDeferredSamples = 4;
+  bool batchesShadowRays() const { return deferred_ != nullptr; }
 
  private:
-  struct Shading;  // the hit being shaded, oriented towards the viewer
+  struct Shading;        // the hit being shaded, oriented towards the viewer
+  struct LightTally;     // one light's share of a shading point's direct light
+  struct ShadowQuery;    // a light sample's shadow ray
+  struct DeferredLanes;  // radiancePacket's light samples waiting for their shadow rays
   // weight: the product of the reflect and transmit weights that lead here (what the pixel takes
   // of this ray's radiance). leaving: the hit the ray starts from (EmbreeScene::intersect).
   Color trace(const Ray& ray, RayKind kind, int depth, float weight, uint32_t pathId,
@@ -34,16 +53,30 @@ class Integrator {
               const HitRecord* leaving) const;
   Color shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
               const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const;
+  // Fills in sh's normals on the viewer's side, its shadow-ray origin and its colour.
+  void orient(Shading& sh, const Material& m) const;
+  // The mirror and refracted light of a shaded hit at `depth`, added to result.
+  void addSecondary(const Shading& sh, int depth, float weight, uint32_t pathId,
+                    const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio, Color& result) const;
   // Where the shading point's shadow rays start: the hit, or on a smooth mesh the hit lifted
   // towards the surface the normals describe (SurfaceHit::shadowLift, on the viewer's side).
   static void setShadowOrigin(Shading& sh, bool outside);
   // ratio: adds the terms of this shading point's diffuse light, the pixel taking `weight` of it.
   Color direct(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, TraceStats& stats, float weight,
                RatioTerms* ratio) const;
-  // Fraction of light that reaches the shading point from infinitely far along the unit `wi`.
-  float visibilityAlong(const Shading& sh, Vec3 wi, TraceStats& stats) const;
-  // Fraction of light that reaches the shading point from `target` (a point on a light).
-  float visibilityTo(const Shading& sh, Vec3 target, TraceStats& stats) const;
+  // Calls onSample(tally, sample, cos_s * scale) for each light sample whose shadow ray decides its
+  // light, in order, and then onLight(tally) for each light that lights the point (analytic: the
+  // closed form is wanted, for the control variate or the ratio estimator).
+  template <class OnSample, class OnLight>
+  void forEachLightSample(const Shading& sh, uint32_t pathId, const PixelSampler& sampler, bool analytic,
+                          OnSample&& onSample, OnLight&& onLight) const;
+  // A sample's light into its tally, given the fraction v that reaches the point.
+  static void accumulate(LightTally& t, const Shading& sh, Vec3 wi, Color radiance, float cosWeight, float v);
+  // A light's tally once all its samples are in: its estimate (and its ratio estimator's terms).
+  Color lightTotal(LightTally& t, const Shading& sh, float weight, RatioTerms* ratio) const;
+  bool wantsClosedForm(const Shading& sh, const RatioTerms* ratio) const;
+  // The shadow ray from the shading point to a light sample (at a point, or towards infinity).
+  static ShadowQuery shadowQuery(const Shading& sh, const LightSample& s);
   // Fraction of light that passes along the ray for t in [0, tmax], the ray leaving `leaving`.
   float visibility(const Ray& ray, float tmax, const HitRecord& leaving, TraceStats& stats) const;
   // The same through transparent surfaces. The ray comes in registers: as a struct passed in memory
@@ -51,6 +84,7 @@ class Integrator {
   float transmittance(Vec3 origin, Vec3 direction, float tmax, const HitRecord& leaving, TraceStats& stats) const;
 
   const PreparedScene& scene_;
+  std::unique_ptr<DeferredLanes> deferred_;  // radiancePacket's lanes, where it defers shadow rays
 };
 
 }  // namespace specula

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "core/scene/prepared_scene.h"
+#include "core/shading/integrator.h"
 #include "support/scene_builders.h"
 
 namespace specula {
@@ -75,6 +77,39 @@ TEST(CameraPacketsTest, SameImageAsSingleRaysUnderTheRatioEstimator) {
   s.render.directEstimator = DirectEstimator::Ratio;
   EXPECT_EQ(single, render(s, true, 16, 1));
   EXPECT_EQ(single, render(s, true, 7, 2));
+}
+
+// Opaque, with at most Integrator::kMaxDeferredSamples light samples per shading point: the packet
+// path traces its hits' shadow rays as packets (Integrator::radiancePacket). Every light type, a
+// smooth mesh (lifted shadow origins), rectangles (each lane leaving its own), a mirror after the
+// deferred direct light, and the closed-form estimators.
+SceneDesc deferringScene(DirectEstimator estimator, int lightSamples) {
+  SceneDesc s = mixedScene();
+  s.objects.push_back({RectangleDesc{{-2, 0.001f, -2}, {0, 0, 4}, {2, 0, 0}}, test::addMaterial(s, test::diffuse(0.5f))});
+  s.objects.push_back({RectangleDesc{{0, 0.001f, -2}, {0, 0, 4}, {2, 0, 0}}, test::addMaterial(s, test::diffuse(0.3f))});
+  s.lights.push_back(test::areaLight({-1, 3, -1}, {2, 0, 0}, {0, 0, 2}, Color(5.0f)));
+  s.lights.push_back(DirectionalLightDesc{{0.3f, -1, 0.2f}, Color(0.8f)});
+  s.render.directEstimator = estimator;
+  s.render.lightSamples = lightSamples;
+  s.render.sampler = SamplerType::Sobol;
+  return s;
+}
+
+TEST(CameraPacketsTest, DeferredShadowRaysGiveTheSameImage) {
+  for (const DirectEstimator e : {DirectEstimator::Sampled, DirectEstimator::ControlVariate, DirectEstimator::Ratio}) {
+    for (const int lightSamples : {1, 2}) {  // 3 and 4 samples per point: both within the deferral
+      const SceneDesc s = deferringScene(e, lightSamples);
+      const PreparedScene prepared(s);
+      ASSERT_TRUE(Integrator(prepared).batchesShadowRays()) << "the scene must take the deferred path";
+      const auto single = render(s, false, 16, 1);
+      EXPECT_EQ(single, render(s, true, 16, 1)) << "estimator " << int(e) << ", light_samples " << lightSamples;
+      EXPECT_EQ(single, render(s, true, 7, 2)) << "estimator " << int(e) << ", light_samples " << lightSamples;
+    }
+  }
+  // More samples per point than the deferral holds: the packet path shades lane by lane.
+  const SceneDesc many = deferringScene(DirectEstimator::Sampled, 3);
+  EXPECT_FALSE(Integrator(PreparedScene(many)).batchesShadowRays());
+  EXPECT_EQ(render(many, false, 16, 1), render(many, true, 16, 1));
 }
 
 TEST(CameraPacketsTest, UntraceableCameraRaysAreMissesInPackets) {

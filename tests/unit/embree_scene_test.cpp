@@ -1,9 +1,12 @@
 // The Embree adapter: errors raise, the infinite plane survives Embree's finite-bounds rule,
 // visible area lights are seen by camera rays but never block shadow rays, a ray skips the flat
-// primitive it leaves and nothing else.
+// primitive it leaves and nothing else, and a packet of shadow rays answers as its rays one by one.
 #include <gtest/gtest.h>
 
 #include <embree3/rtcore.h>
+
+#include <iterator>
+#include <limits>
 
 #include "core/embree/embree_device.h"
 #include "core/embree/embree_scene.h"
@@ -47,13 +50,19 @@ TEST(EmbreeSceneTest, AreaLightsAreSeenButNeverBlockShadowRays) {
   EXPECT_FALSE(scene.occluded({{0, 0, 0}, {0, -1, 0}}, 0, 1.5f));  // tmax respected
 }
 
-TEST(EmbreeSceneTest, RayLeavingAFlatPrimitiveSkipsOnlyThatPrimitive) {
+// Two floor tiles side by side (A at z in [-1, 1], B at [1, 3]), a ceiling over both at y = 2, and
+// a sphere of radius 1 at z = 6.
+GeometrySet tilesCeilingAndSphere() {
   GeometrySet g;
-  g.group<Rectangle>().add(Rectangle({-1, 0, -1}, {2, 0, 0}, {0, 0, 2}), 0);  // floor tile A
-  g.group<Rectangle>().add(Rectangle({-1, 0, 1}, {2, 0, 0}, {0, 0, 2}), 1);   // tile B beside it
-  g.group<Rectangle>().add(Rectangle({-1, 2, -1}, {2, 0, 0}, {0, 0, 4}), 2);  // ceiling over both
+  g.group<Rectangle>().add(Rectangle({-1, 0, -1}, {2, 0, 0}, {0, 0, 2}), 0);
+  g.group<Rectangle>().add(Rectangle({-1, 0, 1}, {2, 0, 0}, {0, 0, 2}), 1);
+  g.group<Rectangle>().add(Rectangle({-1, 2, -1}, {2, 0, 0}, {0, 0, 4}), 2);
   g.group<Sphere>().add(Sphere({0, 0, 6}, 1), 3);
-  const EmbreeScene scene(std::move(g));
+  return g;
+}
+
+TEST(EmbreeSceneTest, RayLeavingAFlatPrimitiveSkipsOnlyThatPrimitive) {
+  const EmbreeScene scene(tilesCeilingAndSphere());
   HitRecord onA, onSphere, hit;
   ASSERT_TRUE(scene.intersect({{0, 1, 0}, {0, -1, 0}}, 0, 1e30f, RayKind::Camera, onA));
   ASSERT_TRUE(scene.intersect({{0, 0, 3}, {0, 0, 1}}, 0, 1e30f, RayKind::Camera, onSphere));
@@ -75,6 +84,60 @@ TEST(EmbreeSceneTest, RayLeavingAFlatPrimitiveSkipsOnlyThatPrimitive) {
   EXPECT_EQ(hit.geomID, onSphere.geomID);
   EXPECT_NEAR(hit.t, 1.999f, 1e-4);
   EXPECT_TRUE(scene.occluded(through, 0, 1e30f, &onSphere));
+}
+
+TEST(EmbreeSceneTest, ShadowPacketAnswersAsSingleRaysLaneByLane) {
+  // Each lane leaves its own primitive (or none), has its own tmax, and some are untraceable: the
+  // packet's answer must be occluded()'s for every lane, whatever its neighbours are.
+  const EmbreeScene scene(tilesCeilingAndSphere());
+  HitRecord onA, onB, onSphere;
+  ASSERT_TRUE(scene.intersect({{0, 1, 0}, {0, -1, 0}}, 0, 1e30f, RayKind::Camera, onA));
+  ASSERT_TRUE(scene.intersect({{0, 1, 1.5f}, {0, -1, 0}}, 0, 1e30f, RayKind::Camera, onB));
+  ASSERT_TRUE(scene.intersect({{0, 0, 3}, {0, 0, 1}}, 0, 1e30f, RayKind::Camera, onSphere));
+  struct Lane {
+    Ray ray;
+    float tmax;
+    const HitRecord* leaving;
+  };
+  const float inf = std::numeric_limits<float>::infinity();
+  const Lane lanes[] = {
+      {{{0, -1e-3f, 0}, {0, 1, 0}}, 1.0f, &onA},             // leaves A: free below the ceiling
+      {{{0, -1e-3f, 0}, {0, 1, 0}}, 1.0f, nullptr},          // the same ray not leaving A: blocked
+      {{{0, -1e-3f, 1.5f}, {0, 1, 0}}, 1.0f, &onA},          // leaving A does not skip B
+      {{{0, -1e-3f, 1.5f}, {0, 1, 0}}, 1.0f, &onB},          // leaving B does
+      {{{0, -1e-3f, 0}, {0, 1, 0}}, 3.0f, &onA},             // the ceiling within reach
+      {{{0, 0, 5.001f}, {0, 0, 1}}, inf, &onSphere},         // a sphere is not flat
+      {{{0, 1, 0}, {0, 0, -1}}, inf, nullptr},               // nothing that way
+      {{{2e19f, 1, 0}, {0, -1, 0}}, inf, nullptr},           // untraceable: not occluded
+  };
+  constexpr int n = int(std::size(lanes));
+  static_assert(n == EmbreeScene::kPacketSize);
+  bool expected[n];
+  int blocked = 0;
+  for (int i = 0; i < n; ++i) {
+    expected[i] = scene.occluded(lanes[i].ray, 0, lanes[i].tmax, lanes[i].leaving);
+    blocked += expected[i];
+  }
+  ASSERT_GT(blocked, 1);
+  ASSERT_LT(blocked, n - 1);  // both answers occur, or the comparison proves little
+  // Every rotation of the lanes, and every partial packet, gives each ray its own answer.
+  for (int shift = 0; shift < n; ++shift) {
+    for (int count = 1; count <= n; ++count) {
+      Ray rays[n];
+      float tmax[n];
+      const HitRecord* leaving[n];
+      bool occluded[n];
+      for (int k = 0; k < count; ++k) {
+        const Lane& lane = lanes[(k + shift) % n];
+        rays[k] = lane.ray;
+        tmax[k] = lane.tmax;
+        leaving[k] = lane.leaving;
+      }
+      scene.occludedPacket(rays, tmax, leaving, count, occluded);
+      for (int k = 0; k < count; ++k)
+        EXPECT_EQ(occluded[k], expected[(k + shift) % n]) << "lane " << k << " of " << count << ", shift " << shift;
+    }
+  }
 }
 
 TEST(EmbreeSceneTest, TriangleMeshHitRebuildsTheSurface) {
