@@ -36,6 +36,19 @@ void setRay(RTCRay& r, const Ray& ray, float tmin, float tmax) {
   r.flags = 0;
 }
 
+// A packet's closest hits: hits[i] false for a miss or a lane left out (valid[i] == 0).
+void readHits(const RTCRayHit8& rh, const int* valid, int count, HitRecord* records, bool* hits) {
+  for (int i = 0; i < count; ++i) {
+    hits[i] = valid[i] != 0 && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    if (!hits[i]) continue;
+    records[i].t = rh.ray.tfar[i];
+    records[i].geomID = rh.hit.geomID[i];
+    records[i].primID = rh.hit.primID[i];
+    records[i].u = rh.hit.u[i];
+    records[i].v = rh.hit.v[i];
+  }
+}
+
 template <class Shape>
 SurfaceHit analyticSurface(const void* data, const HitRecord& hit, const Ray& ray, bool tangents, bool uvs) {
   return static_cast<const ShapeGroup<Shape>*>(data)->shapes[hit.primID].surface(ray, hit.t, tangents || uvs);
@@ -183,15 +196,7 @@ void EmbreeScene::intersectCameraPacket(const Ray* rays, int count, HitRecord* r
     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
   rtcIntersect8(valid, asScene(scene_), &ctx.base, &rh);
-  for (int i = 0; i < count; ++i) {
-    hits[i] = valid[i] != 0 && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-    if (!hits[i]) continue;
-    records[i].t = rh.ray.tfar[i];
-    records[i].geomID = rh.hit.geomID[i];
-    records[i].primID = rh.hit.primID[i];
-    records[i].u = rh.hit.u[i];
-    records[i].v = rh.hit.v[i];
-  }
+  readHits(rh, valid, count, records, hits);
 }
 
 bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax, const HitRecord* leaving) const {
@@ -206,34 +211,58 @@ bool EmbreeScene::occluded(const Ray& ray, float tmin, float tmax, const HitReco
   return r.tfar < 0;  // Embree sets tfar = -inf on any hit
 }
 
+namespace {
+
+// A packet of shadow rays, each leaving its own primitive (TraceContext's lane arrays, by ray id).
+struct ShadowPacket {
+  detail::TraceContext ctx;
+  unsigned leavingGeomID[EmbreeScene::kPacketSize], leavingPrimID[EmbreeScene::kPacketSize];
+  alignas(32) int valid[EmbreeScene::kPacketSize];
+
+  ShadowPacket(const Ray* rays, const float* tmax, const HitRecord* const* leaving, int count, RTCRay8& r) {
+    rtcInitIntersectContext(&ctx.base);
+    ctx.kind = RayKind::Shadow;
+    ctx.laneLeavingGeomID = leavingGeomID;
+    ctx.laneLeavingPrimID = leavingPrimID;
+    for (int i = 0; i < EmbreeScene::kPacketSize; ++i) {
+      const int k = i < count ? i : 0;  // lanes past count repeat ray 0, masked off
+      const bool use = i < count && traceable(rays[k], 0.0f, tmax[k]);
+      valid[i] = use ? -1 : 0;
+      const Ray& ray = rays[k];
+      r.org_x[i] = ray.o.x; r.org_y[i] = ray.o.y; r.org_z[i] = ray.o.z;
+      r.dir_x[i] = ray.d.x; r.dir_y[i] = ray.d.y; r.dir_z[i] = ray.d.z;
+      r.tnear[i] = 0.0f;
+      r.tfar[i] = tmax[k];
+      r.time[i] = 0.0f;
+      r.mask[i] = 0xffffffffu;
+      r.id[i] = unsigned(i);  // the callbacks find the lane's `leaving` by it
+      r.flags[i] = 0;
+      leavingGeomID[i] = leaving[k] ? leaving[k]->geomID : RTC_INVALID_GEOMETRY_ID;
+      leavingPrimID[i] = leaving[k] ? leaving[k]->primID : 0;
+    }
+  }
+};
+
+}  // namespace
+
 void EmbreeScene::occludedPacket(const Ray* rays, const float* tmax, const HitRecord* const* leaving, int count,
                                  bool* occluded) const {
-  detail::TraceContext ctx;
-  rtcInitIntersectContext(&ctx.base);
-  ctx.kind = RayKind::Shadow;
-  unsigned leavingGeomID[kPacketSize], leavingPrimID[kPacketSize];
-  ctx.laneLeavingGeomID = leavingGeomID;
-  ctx.laneLeavingPrimID = leavingPrimID;
   RTCRay8 r;
-  alignas(32) int valid[kPacketSize];
+  ShadowPacket p(rays, tmax, leaving, count, r);
+  rtcOccluded8(p.valid, asScene(scene_), &p.ctx.base, &r);
+  for (int i = 0; i < count; ++i) occluded[i] = p.valid[i] != 0 && r.tfar[i] < 0;  // Embree's tfar = -inf
+}
+
+void EmbreeScene::intersectShadowPacket(const Ray* rays, const float* tmax, const HitRecord* const* leaving,
+                                        int count, HitRecord* records, bool* hits) const {
+  RTCRayHit8 rh;
+  ShadowPacket p(rays, tmax, leaving, count, rh.ray);
   for (int i = 0; i < kPacketSize; ++i) {
-    const int k = i < count ? i : 0;  // lanes past count repeat ray 0, masked off
-    const bool use = i < count && traceable(rays[k], 0.0f, tmax[k]);
-    valid[i] = use ? -1 : 0;
-    const Ray& ray = rays[k];
-    r.org_x[i] = ray.o.x; r.org_y[i] = ray.o.y; r.org_z[i] = ray.o.z;
-    r.dir_x[i] = ray.d.x; r.dir_y[i] = ray.d.y; r.dir_z[i] = ray.d.z;
-    r.tnear[i] = 0.0f;
-    r.tfar[i] = tmax[k];
-    r.time[i] = 0.0f;
-    r.mask[i] = 0xffffffffu;
-    r.id[i] = unsigned(i);  // the callbacks find the lane's `leaving` by it
-    r.flags[i] = 0;
-    leavingGeomID[i] = leaving[k] ? leaving[k]->geomID : RTC_INVALID_GEOMETRY_ID;
-    leavingPrimID[i] = leaving[k] ? leaving[k]->primID : 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
-  rtcOccluded8(valid, asScene(scene_), &ctx.base, &r);
-  for (int i = 0; i < count; ++i) occluded[i] = valid[i] != 0 && r.tfar[i] < 0;  // Embree's tfar = -inf
+  rtcIntersect8(p.valid, asScene(scene_), &p.ctx.base, &rh);
+  readHits(rh, p.valid, count, records, hits);
 }
 
 SurfaceHit EmbreeScene::surface(const HitRecord& hit, const Ray& ray, bool tangents, bool uvs) const {

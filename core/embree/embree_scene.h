@@ -55,6 +55,10 @@ class EmbreeScene {
   // as one packet (rtcOccluded8): the shadow rays of neighbouring pixels' hits.
   void occludedPacket(const Ray* rays, const float* tmax, const HitRecord* const* leaving, int count,
                       bool* occluded) const;
+  // intersect(rays[i], 0, tmax[i], RayKind::Shadow, records[i], leaving[i]) into hits[i] and
+  // records[i] the same way: the first step of shadow rays' walks through transmissive surfaces.
+  void intersectShadowPacket(const Ray* rays, const float* tmax, const HitRecord* const* leaving, int count,
+                             HitRecord* records, bool* hits) const;
 
   // tangents = false lets triangle hits skip dpdu/dpdv, uvs = false their uv too (then hasUV is
   // false); analytic shapes always compute both.

@@ -131,7 +131,8 @@ void shapeIntersect(const RTCIntersectFunctionNArguments* args) {
     float t[kMaxPacketWidth];
     packetHits(shape, ray, args->valid, width, hit, t);
     for (unsigned i = 0; i < N; ++i) {
-      if (!hit[i]) continue;
+      if (!hit[i] || laneLeavesPrimitive<Shape>(args->context, RTCRayN_id(ray, N, i), args->geomID, args->primID))
+        continue;
       RTCRayN_tfar(ray, N, i) = t[i];
       RTCHitN_Ng_x(h, N, i) = 0;
       RTCHitN_Ng_y(h, N, i) = 0;

@@ -59,7 +59,7 @@ Integrator::Integrator(const PreparedScene& scene) : scene_(scene) {
     using Light = typename std::decay_t<decltype(lights)>::value_type;
     samples += int(lights.size()) * (Light::kDelta ? 1 : scene.settings().lightSamples);
   });
-  if (!scene.features().transmission && samples <= kMaxDeferredSamples) deferred_ = std::make_unique<DeferredLanes>();
+  if (samples <= kMaxDeferredSamples) deferred_ = std::make_unique<DeferredLanes>();
 }
 
 Color Integrator::radiance(const Ray& ray, const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
@@ -81,7 +81,8 @@ Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, u
   return shade(ray, hit ? &rec : nullptr, depth, weight, pathId, sampler, stats, ratio);
 }
 
-void Integrator::orient(Shading& sh, const Material& m) const {
+// Inlined, as shade()'s own code was before it was shared with radiancePacket (a call per hit).
+[[gnu::always_inline]] inline void Integrator::orient(Shading& sh, const Material& m) const {
   const Vec3 ng = sh.hit.ng;
   const bool outside = dot(sh.wo, ng) >= 0.0f;
   sh.outside = outside;
@@ -119,7 +120,7 @@ Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float w
   return result;
 }
 
-void Integrator::addSecondary(const Shading& sh, int depth, float weight, uint32_t pathId,
+[[gnu::always_inline]] inline void Integrator::addSecondary(const Shading& sh, int depth, float weight, uint32_t pathId,
                               const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio,
                               Color& result) const {
   const Material& m = *sh.material;
@@ -269,7 +270,7 @@ struct Integrator::DeferredLanes {
     float diffuseWeight;
     Sample samples[kMaxDeferredSamples];
     ShadowQuery queries[kMaxDeferredSamples];
-    bool occluded[kMaxDeferredSamples];
+    float visible[kMaxDeferredSamples];  // the fraction of each sample's light that arrives
     LightTally tallies[kMaxDeferredSamples];
     int sampleCount, tallyCount;
   };
@@ -322,7 +323,6 @@ void Integrator::radiancePacket(const Ray* rays, const HitRecord* const* hits, c
     Ray packet[kPacketSize];
     float tmax[kPacketSize];
     const HitRecord* leaving[kPacketSize];
-    bool occluded[kPacketSize];
     int laneOf[kPacketSize], count = 0;
     for (int l = 0; l < n; ++l) {
       const DeferredLanes::Lane& lane = deferred_->lanes[l];
@@ -333,8 +333,19 @@ void Integrator::radiancePacket(const Ray* rays, const HitRecord* const* hits, c
       laneOf[count++] = l;
     }
     stats.rays += uint64_t(count);
-    embree.occludedPacket(packet, tmax, leaving, count, occluded);
-    for (int k = 0; k < count; ++k) deferred_->lanes[laneOf[k]].occluded[j] = occluded[k];
+    if (!scene_.features().transmission) {
+      bool occluded[kPacketSize];
+      embree.occludedPacket(packet, tmax, leaving, count, occluded);
+      for (int k = 0; k < count; ++k) deferred_->lanes[laneOf[k]].visible[j] = occluded[k] ? 0.0f : 1.0f;
+    } else {  // the walk's first step as a packet, the rest (through glass) ray by ray
+      HitRecord first[kPacketSize];
+      bool hit[kPacketSize];
+      embree.intersectShadowPacket(packet, tmax, leaving, count, first, hit);
+      for (int k = 0; k < count; ++k) {
+        deferred_->lanes[laneOf[k]].visible[j] =
+            transmittanceAfter(packet[k].o, packet[k].d, tmax[k], hit[k] ? &first[k] : nullptr, stats);
+      }
+    }
   }
   for (int l = 0; l < n; ++l) {
     DeferredLanes::Lane& lane = deferred_->lanes[l];
@@ -344,7 +355,7 @@ void Integrator::radiancePacket(const Ray* rays, const HitRecord* const* hits, c
     if (lane.diffuseWeight > 0.0f) {  // shade()'s direct(), its shadow rays traced above
       for (int k = 0; k < lane.sampleCount; ++k) {
         const DeferredLanes::Sample& s = lane.samples[k];
-        accumulate(lane.tallies[s.tally], sh, s.wi, s.radiance, s.cosWeight, lane.occluded[k] ? 0.0f : 1.0f);
+        accumulate(lane.tallies[s.tally], sh, s.wi, s.radiance, s.cosWeight, lane.visible[k]);
       }
       Color sum(0.0f);
       for (int k = 0; k < lane.tallyCount; ++k) sum += lightTotal(lane.tallies[k], sh, lane.diffuseWeight, ratio[l]);
@@ -380,15 +391,22 @@ inline float Integrator::visibility(const Ray& ray, float tmax, const HitRecord&
 
 float Integrator::transmittance(Vec3 origin, Vec3 direction, float tmax, const HitRecord& leaving,
                                 TraceStats& stats) const {
+  HitRecord rec;
+  ++stats.rays;
+  const bool hit = scene_.embree().intersect(Ray{origin, direction}, 0.0f, tmax, RayKind::Shadow, rec, &leaving);
+  return transmittanceAfter(origin, direction, tmax, hit ? &rec : nullptr, stats);
+}
+
+float Integrator::transmittanceAfter(Vec3 origin, Vec3 direction, float tmax, const HitRecord* first,
+                                     TraceStats& stats) const {
   // Shadow rays are not bent: walk the segment surface by surface, multiplying transmit weights.
+  if (!first) return 1.0f;
   const EmbreeScene& embree = scene_.embree();
   Ray ray{origin, direction};
   const Vec3 target = ray.o + ray.d * tmax;
   float t = 1.0f;
-  HitRecord from = leaving, rec;
-  for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
-    ++stats.rays;
-    if (!embree.intersect(ray, 0.0f, tmax, RayKind::Shadow, rec, &from)) return t;
+  HitRecord rec = *first;
+  for (int crossing = 1;; ++crossing) {
     const HitTarget what = embree.target(rec);
     const Material& m = scene_.materials()[scene_.objectMaterials()[what.index]];
     if (m.transmit <= 0.0f) return 0.0f;
@@ -396,10 +414,11 @@ float Integrator::transmittance(Vec3 origin, Vec3 direction, float tmax, const H
     const SurfaceHit hit = embree.surface(rec, ray, false, false);
     ray.o = offsetRayOrigin(hit.p, hit.pError, hit.ng, ray.d);
     if (std::isfinite(tmax)) tmax = dot(target - ray.o, ray.d) / lengthSquared(ray.d);
-    if (tmax <= 0.0f) return t;
-    from = rec;
+    if (tmax <= 0.0f || crossing == kMaxShadowCrossings) return t;
+    const HitRecord from = rec;
+    ++stats.rays;
+    if (!embree.intersect(ray, 0.0f, tmax, RayKind::Shadow, rec, &from)) return t;
   }
-  return t;
 }
 
 }  // namespace specula

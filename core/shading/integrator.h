@@ -36,8 +36,7 @@ class Integrator {
   static constexpr int kPacketSize = EmbreeScene::kPacketSize;
   void radiancePacket(const Ray* rays, const HitRecord* const* hits, const PixelSampler* samplers, int n,
                       TraceStats& stats, RatioTerms* const* ratio, Color* out);
-  // Opaque scenes (shadow rays need no walk through transmissive surfaces) whose shading points
-  // take at most kMaxDeferredSamples light samples.
+  // Scenes whose shading points take at most kMaxDeferredSamples light samples.
   static constexpr int kMaxDeferredSamples = 4;
   bool batchesShadowRays() const { return deferred_ != nullptr; }
 
@@ -82,6 +81,8 @@ class Integrator {
   // The same through transparent surfaces. The ray comes in registers: as a struct passed in memory
   // it was read back with wide loads over the caller's narrow stores, which stall (docs/performance.md).
   float transmittance(Vec3 origin, Vec3 direction, float tmax, const HitRecord& leaving, TraceStats& stats) const;
+  // The same once the walk's first query has answered: what it met, or null.
+  float transmittanceAfter(Vec3 origin, Vec3 direction, float tmax, const HitRecord* first, TraceStats& stats) const;
 
   const PreparedScene& scene_;
   std::unique_ptr<DeferredLanes> deferred_;  // radiancePacket's lanes, where it defers shadow rays

@@ -79,12 +79,20 @@ TEST(CameraPacketsTest, SameImageAsSingleRaysUnderTheRatioEstimator) {
   EXPECT_EQ(single, render(s, true, 7, 2));
 }
 
-// Opaque, with at most Integrator::kMaxDeferredSamples light samples per shading point: the packet
-// path traces its hits' shadow rays as packets (Integrator::radiancePacket). Every light type, a
-// smooth mesh (lifted shadow origins), rectangles (each lane leaving its own), a mirror after the
-// deferred direct light, and the closed-form estimators.
-SceneDesc deferringScene(DirectEstimator estimator, int lightSamples) {
+// At most Integrator::kMaxDeferredSamples light samples per shading point: the packet path traces
+// its hits' shadow rays as packets (Integrator::radiancePacket). Every light type, a smooth mesh
+// (lifted shadow origins), rectangles (each lane leaving its own), a mirror after the deferred
+// direct light, the closed-form estimators; with glass, shadow rays walk through it.
+SceneDesc deferringScene(DirectEstimator estimator, int lightSamples, bool glass = false) {
   SceneDesc s = mixedScene();
+  if (glass) {
+    Material m;
+    m.color.constant = Color(0.1f);
+    m.transmit = 0.8f;
+    m.ior = 1.5f;
+    m.fresnel = true;
+    test::addSphere(s, {0.1f, 0.35f, 0.9f}, 0.35f, test::addMaterial(s, m));
+  }
   s.objects.push_back({RectangleDesc{{-2, 0.001f, -2}, {0, 0, 4}, {2, 0, 0}}, test::addMaterial(s, test::diffuse(0.5f))});
   s.objects.push_back({RectangleDesc{{0, 0.001f, -2}, {0, 0, 4}, {2, 0, 0}}, test::addMaterial(s, test::diffuse(0.3f))});
   s.lights.push_back(test::areaLight({-1, 3, -1}, {2, 0, 0}, {0, 0, 2}, Color(5.0f)));
@@ -98,7 +106,7 @@ SceneDesc deferringScene(DirectEstimator estimator, int lightSamples) {
 TEST(CameraPacketsTest, DeferredShadowRaysGiveTheSameImage) {
   for (const DirectEstimator e : {DirectEstimator::Sampled, DirectEstimator::ControlVariate, DirectEstimator::Ratio}) {
     for (const int lightSamples : {1, 2}) {  // 3 and 4 samples per point: both within the deferral
-      const SceneDesc s = deferringScene(e, lightSamples);
+      const SceneDesc s = deferringScene(e, lightSamples, lightSamples == 2);
       const PreparedScene prepared(s);
       ASSERT_TRUE(Integrator(prepared).batchesShadowRays()) << "the scene must take the deferred path";
       const auto single = render(s, false, 16, 1);

@@ -88,7 +88,8 @@ TEST(EmbreeSceneTest, RayLeavingAFlatPrimitiveSkipsOnlyThatPrimitive) {
 
 TEST(EmbreeSceneTest, ShadowPacketAnswersAsSingleRaysLaneByLane) {
   // Each lane leaves its own primitive (or none), has its own tmax, and some are untraceable: the
-  // packet's answer must be occluded()'s for every lane, whatever its neighbours are.
+  // packets' answers must be occluded()'s and intersect()'s for every lane, whatever its
+  // neighbours are.
   const EmbreeScene scene(tilesCeilingAndSphere());
   HitRecord onA, onB, onSphere;
   ASSERT_TRUE(scene.intersect({{0, 1, 0}, {0, -1, 0}}, 0, 1e30f, RayKind::Camera, onA));
@@ -134,8 +135,20 @@ TEST(EmbreeSceneTest, ShadowPacketAnswersAsSingleRaysLaneByLane) {
         leaving[k] = lane.leaving;
       }
       scene.occludedPacket(rays, tmax, leaving, count, occluded);
-      for (int k = 0; k < count; ++k)
+      HitRecord records[n];
+      bool hits[n];
+      scene.intersectShadowPacket(rays, tmax, leaving, count, records, hits);
+      for (int k = 0; k < count; ++k) {
+        const Lane& lane = lanes[(k + shift) % n];
         EXPECT_EQ(occluded[k], expected[(k + shift) % n]) << "lane " << k << " of " << count << ", shift " << shift;
+        HitRecord single;
+        ASSERT_EQ(hits[k], scene.intersect(lane.ray, 0, lane.tmax, RayKind::Shadow, single, lane.leaving))
+            << "lane " << k << " of " << count << ", shift " << shift;
+        if (!hits[k]) continue;
+        EXPECT_EQ(records[k].t, single.t);
+        EXPECT_EQ(records[k].geomID, single.geomID);
+        EXPECT_EQ(records[k].primID, single.primID);
+      }
     }
   }
 }
