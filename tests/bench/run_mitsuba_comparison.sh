@@ -24,7 +24,10 @@ case "$SCENE" in
     MITSUBA_ARGS=() ;;
   soft_shadows_large)
     SPECULA_CSV=docs/bench/mitsuba_comparison_specula_large.csv
-    SPECULA_ARGS=(--samplers sobol --estimators sampled,ratio,control_variate --max-spp 128)
+    # Targets looser than the default's 0.2 too: with the closed-form estimators 0.2 already ends
+    # below 2.6%, so time to 5% was only a bound.
+    SPECULA_ARGS=(--samplers sobol --estimators sampled,ratio,control_variate --max-spp 128
+                  --targets 0.8,0.4,0.2,0.1,0.05,0.03,0.02,0.014,0.01)
     MITSUBA_ARGS=(--samplers independent,multijitter --max-spp 128 --validate-spp 1024) ;;
   *) echo "run_mitsuba_comparison: unknown SCENE $SCENE" >&2; exit 2 ;;
 esac
