@@ -152,8 +152,8 @@ template <class Radiance>
   return scene_.camera().generate(float(x) + j.x, float(y) + j.y);
 }
 
-void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& buf, uint64_t& rays) const {
-  const Integrator integrator(scene_);
+void Renderer::renderTile(const TileRect& tile, const Pass& pass, Integrator& integrator, TileBuffers& buf,
+                          uint64_t& rays) const {
   TraceStats stats;
   const int w = tile.x1 - tile.x0;
   for (int y = tile.y0; y < tile.y1; ++y) {
@@ -175,9 +175,9 @@ void Renderer::renderTile(const TileRect& tile, const Pass& pass, TileBuffers& b
   rays = stats.rays;
 }
 
-void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buf, uint64_t& rays) const {
+void Renderer::renderTilePackets(const TileRect& tile, const Pass& pass, Integrator& integrator, TileBuffers& buf,
+                                 uint64_t& rays) const {
   constexpr int kLanes = EmbreeScene::kPacketSize;
-  Integrator integrator(scene_);
   TraceStats stats;
   const int w = tile.x1 - tile.x0;
   for (int y = tile.y0; y < tile.y1; ++y) {
@@ -338,6 +338,7 @@ RenderStats Renderer::run() {
       const size_t maxArea = size_t(film_.tileSize()) * size_t(film_.tileSize());
       TileBuffers buffers{std::vector<Color>(maxArea), std::vector<float>(maxArea), std::vector<uint32_t>(maxArea),
                           std::vector<RatioSums>(ratio() ? maxArea : 0)};
+      Integrator integrator(scene_);
       while (!stopped_.load(std::memory_order_relaxed)) {
         const size_t t = next.fetch_add(1);
         if (t >= tiles_.size()) break;
@@ -348,8 +349,8 @@ RenderStats Renderer::run() {
         if (!tileActive(tiles_[t])) continue;
         uint64_t rays = 0;
         film_.prefetchTile(tiles_[t]);
-        if (options_.cameraPackets) renderTilePackets(tiles_[t], pass, buffers, rays);
-        else renderTile(tiles_[t], pass, buffers, rays);
+        if (options_.cameraPackets) renderTilePackets(tiles_[t], pass, integrator, buffers, rays);
+        else renderTile(tiles_[t], pass, integrator, buffers, rays);
         film_.addTile(tiles_[t], buffers.sums.data(), buffers.lumOdd.data(), buffers.samples.data(),
                       buffers.ratio.empty() ? nullptr : buffers.ratio.data());
         // The tile's share of the error estimate, while its pixels are in this core's cache.

@@ -19,6 +19,8 @@
 
 namespace specula {
 
+class Integrator;
+
 struct RenderProgress {
   int64_t tilesDone = 0, tilesTotal = 0;        // tile passes
   int64_t samplesDone = 0, samplesPlanned = 0;  // pixel samples; planned: the most the render takes
@@ -93,8 +95,11 @@ class Renderer {
   // What both tile paths share per sample: the sampler of (pixel, sample) and its camera ray.
   PixelSampler pixelSampler(uint32_t pixel, uint32_t sample) const;
   Ray cameraRay(int x, int y, const PixelSampler& sampler) const;
-  void renderTile(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
-  void renderTilePackets(const TileRect& tile, const Pass& pass, TileBuffers& buffers, uint64_t& rays) const;
+  // integrator: the render thread's own (Integrator::radiancePacket keeps its lanes in it).
+  void renderTile(const TileRect& tile, const Pass& pass, Integrator& integrator, TileBuffers& buffers,
+                  uint64_t& rays) const;
+  void renderTilePackets(const TileRect& tile, const Pass& pass, Integrator& integrator, TileBuffers& buffers,
+                         uint64_t& rays) const;
   bool tileActive(const TileRect& tile) const;
   // After a pass: the error estimate and, when adaptive, which pixels go on. False: all converged.
   bool afterPass(size_t pass, uint32_t samplesSoFar);

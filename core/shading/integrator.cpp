@@ -54,10 +54,12 @@ struct Integrator::ShadowQuery {
 };
 
 Integrator::Integrator(const PreparedScene& scene) : scene_(scene) {
-  int samples = 0;  // light samples per shading point, at most
+  // Light samples per shading point, at most; at least one per light, so that it bounds the
+  // lights' tallies too.
+  int64_t samples = 0;
   scene.lights().forEachType([&](const auto& lights) {
     using Light = typename std::decay_t<decltype(lights)>::value_type;
-    samples += int(lights.size()) * (Light::kDelta ? 1 : scene.settings().lightSamples);
+    samples += int64_t(lights.size()) * (Light::kDelta ? 1 : std::max(1, scene.settings().lightSamples));
   });
   if (samples <= kMaxDeferredSamples) deferred_ = std::make_unique<DeferredLanes>();
 }
