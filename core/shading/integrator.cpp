@@ -97,20 +97,35 @@ Color Integrator::trace(const Ray& ray, RayKind kind, int depth, float weight, u
   sh.rho = m.color.texture >= 0 ? scene_.textures()[m.color.texture].eval(sh.hit.uv) : m.color.constant;
 }
 
+[[gnu::always_inline]] inline const Material* Integrator::objectMaterial(const Ray& ray, const HitRecord* hit,
+                                                                        Color& seen) const {
+  if (!hit) {
+    seen = scene_.background();
+    return nullptr;
+  }
+  const HitTarget target = scene_.embree().target(*hit);
+  if (target.kind == HitTarget::Kind::AreaLight) {
+    seen = scene_.areaLights()[target.index].emitted(ray.d);
+    return nullptr;
+  }
+  return &scene_.materials()[scene_.objectMaterials()[target.index]];
+}
+
+[[gnu::always_inline]] inline SurfaceHit Integrator::surfaceFor(const HitRecord& rec, const Ray& ray,
+                                                                const Material& m) const {
+  const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;  // only textures read uv
+  return scene_.embree().surface(rec, ray, m.normalMap >= 0, uvs);
+}
+
 Color Integrator::shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
                         const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const {
-  if (!hit) return scene_.background();
-  const EmbreeScene& embree = scene_.embree();
+  Color seen;
+  const Material* object = objectMaterial(ray, hit, seen);
+  if (!object) return seen;
+  const Material& m = *object;
   const HitRecord& rec = *hit;
-  const HitTarget target = embree.target(rec);
-  if (target.kind == HitTarget::Kind::AreaLight) {
-    return scene_.areaLights()[target.index].emitted(ray.d);
-  }
-
-  const Material& m = scene_.materials()[scene_.objectMaterials()[target.index]];
-  const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;  // only textures read uv
   // Built in place and referred to by Shading (see there).
-  const SurfaceHit surface = embree.surface(rec, ray, m.normalMap >= 0, uvs);
+  const SurfaceHit surface = surfaceFor(rec, ray, m);
   Shading sh(rec, surface, -ray.d, m);
   orient(sh, m);
 
@@ -294,20 +309,11 @@ void Integrator::radiancePacket(const Ray* rays, const HitRecord* const* hits, c
     lane.shading.reset();
     lane.sampleCount = lane.tallyCount = 0;
     ++stats.rays;  // the camera ray
-    const HitRecord* hit = hits[l];
-    if (!hit) {
-      out[l] = scene_.background();
-      continue;
-    }
-    const HitTarget target = embree.target(*hit);
-    if (target.kind == HitTarget::Kind::AreaLight) {
-      out[l] = scene_.areaLights()[target.index].emitted(rays[l].d);
-      continue;
-    }
-    const Material& m = scene_.materials()[scene_.objectMaterials()[target.index]];
-    const bool uvs = m.normalMap >= 0 || m.color.texture >= 0;
-    lane.surface = embree.surface(*hit, rays[l], m.normalMap >= 0, uvs);
-    Shading& sh = lane.shading.emplace(*hit, lane.surface, -rays[l].d, m);
+    const Material* object = objectMaterial(rays[l], hits[l], out[l]);
+    if (!object) continue;
+    const Material& m = *object;
+    lane.surface = surfaceFor(*hits[l], rays[l], m);
+    Shading& sh = lane.shading.emplace(*hits[l], lane.surface, -rays[l].d, m);
     orient(sh, m);
     lane.diffuseWeight = 1.0f - m.reflect - m.transmit;
     if (lane.diffuseWeight <= 0.0f) continue;

@@ -52,6 +52,11 @@ class Integrator {
               const HitRecord* leaving) const;
   Color shade(const Ray& ray, const HitRecord* hit, int depth, float weight, uint32_t pathId,
               const PixelSampler& sampler, TraceStats& stats, RatioTerms* ratio) const;
+  // The material of the object a ray met, or null where it met nothing or a light: then `seen`
+  // is what it sees (the background, or the light's radiance).
+  const Material* objectMaterial(const Ray& ray, const HitRecord* hit, Color& seen) const;
+  // The hit's surface, with uv and tangents only where the material's textures read them.
+  SurfaceHit surfaceFor(const HitRecord& rec, const Ray& ray, const Material& m) const;
   // Fills in sh's normals on the viewer's side, its shadow-ray origin and its colour.
   void orient(Shading& sh, const Material& m) const;
   // The mirror and refracted light of a shaded hit at `depth`, added to result.
